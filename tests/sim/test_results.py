@@ -51,3 +51,45 @@ def test_csv_export(tmp_path):
     df = pd.read_csv(files[0], float_precision="round_trip")
     assert list(df.columns) == ["time_s", "x_m", "tau_Nm[j1]", "tau_Nm[j2]"]
     np.testing.assert_array_equal(df["tau_Nm[j2]"].values, 2 * np.linspace(0, 1, 11))
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])
+def test_netcdf_honours_the_umask_and_replaces_atomically(tmp_path, umask):
+    """A results file gets 0o666 minus the umask (like any file the user creates), not the
+    0600 of a temporary file, and a failed write leaves the previous file untouched."""
+    import os
+    import stat
+
+    old = os.umask(umask)
+    try:
+        f = write_netcdf(ds(), tmp_path / "r.nc")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(f.stat().st_mode) == 0o666 & ~umask
+    before = f.read_bytes()
+
+    class Unserialisable:  # an attribute netCDF cannot store makes to_netcdf fail midway
+        def __str__(self):
+            raise RuntimeError("cannot serialise")
+
+    bad = ds()
+    bad.attrs["x"] = Unserialisable()
+    with pytest.raises(RuntimeError, match="cannot serialise"):
+        write_netcdf(bad, f)
+    assert f.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.nc"]  # no temporary left
+
+
+def test_netcdf_full_disk_is_one_oserror(tmp_path, monkeypatch):
+    """A file system without room gives ENOSPC before anything is written (HDF5 never
+    writes to the disk itself, so no crash in its deallocators)."""
+    import errno
+    import os
+    from collections import namedtuple
+
+    st = namedtuple("st", "f_bavail f_frsize")(1, 4096)
+    monkeypatch.setattr(os, "statvfs", lambda d: st)
+    with pytest.raises(OSError) as e:
+        write_netcdf(ds(), tmp_path / "r.nc")
+    assert e.value.errno == errno.ENOSPC
+    assert list(tmp_path.iterdir()) == []

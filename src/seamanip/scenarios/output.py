@@ -3,13 +3,15 @@
 Everything the scenario layer writes goes through this module, so that the guarantees of
 ``seamanip run`` and ``seamanip sweep`` hold in one place:
 
-* **Atomic, umask-honouring files.** :func:`write_bytes_atomic` writes into a temporary
-  file next to the target (created with mode ``0o666`` minus the umask, like any file a
-  program creates; ``tempfile.mkstemp`` would make it ``0600``), flushes it to disk and
-  renames it. On any failure the temporary file is removed: nothing half-written stays.
-* **netCDF without HDF5 touching the disk.** :func:`write_netcdf` serialises the dataset
-  to netCDF-4 in memory (h5netcdf into a buffer) and writes the bytes with plain
-  ``os.write``. Why: when HDF5 itself writes into a full file system, the failed writes
+* **Atomic, umask-honouring files.** :func:`write_bytes_atomic` (from
+  :mod:`seamanip.sim.results`, re-exported here) writes into a temporary file next to the
+  target (created with mode ``0o666`` minus the umask, like any file a program creates;
+  ``tempfile.mkstemp`` would make it ``0600``), flushes it to disk and renames it. On any
+  failure the temporary file is removed: nothing half-written stays.
+* **netCDF without HDF5 touching the disk.** :func:`write_netcdf` (the same function as
+  :func:`seamanip.sim.results.write_netcdf`) serialises the dataset to netCDF-4 in memory
+  (h5netcdf into a buffer) and writes the bytes with plain ``os.write``. Why: when HDF5
+  itself writes into a full file system, the failed writes
   surface in h5py's object deallocators, the library's metadata cache is left
   inconsistent, and closing the file crashes the process (a segfault, exit 139: h5py
   issue #914, "bug in external lib"). Writing the bytes ourselves turns a full disk into
@@ -33,8 +35,9 @@ Everything the scenario layer writes goes through this module, so that the guara
   variables declare, so that a small crafted file cannot make the reader allocate
   hundreds of megabytes; any problem is one line.
 
-The byte writer is written by hand: the standard library has the pieces (``os.open``,
-``os.replace``, ``fcntl.flock``) but no atomic-write helper that keeps the umask.
+The atomic byte writer lives in :mod:`seamanip.sim.results` (why it is written by hand is
+said there); the locks and directory checks are built here on ``os.replace`` and
+``fcntl.flock``.
 """
 
 from __future__ import annotations
@@ -54,14 +57,24 @@ from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import xarray as xr
 
 from seamanip.scenarios.load import ScenarioError
+from seamanip.sim.results import (
+    SPACE_MARGIN_BYTES,
+    check_free_space,
+    netcdf_bytes,
+    netcdf_encoding,
+    netcdf_safe,
+    write_bytes_atomic,
+    write_netcdf,
+)
 
 __all__ = [
     "MARKER",
+    "SPACE_MARGIN_BYTES",
     "DirectoryLock",
+    "check_free_space",
     "check_out_dir",
     "netcdf_bytes",
     "open_results",
@@ -74,9 +87,6 @@ __all__ = [
 
 #: Name of the marker file in every results directory seamanip writes.
 MARKER = ".seamanip-results"
-
-#: Free space kept in reserve beyond the bytes of a file about to be written [bytes].
-SPACE_MARGIN_BYTES = 64 * 1024
 
 #: Names seamanip writes into a results directory (for directories without the marker).
 _OWN_NAMES = re.compile(r"(results\.nc|summary\.json|[\w\-]+\.png|results[\w\-]*\.csv|"
@@ -134,70 +144,6 @@ def output_error(
 # --- writing files ---------------------------------------------------------------------------
 
 
-def check_free_space(directory: Path, nbytes: int) -> None:
-    """Raise ``OSError(ENOSPC)`` if the file system of ``directory`` lacks ``nbytes``.
-
-    Parameters
-    ----------
-    directory : Path
-        An existing directory.
-    nbytes : int
-        Bytes about to be written (:data:`SPACE_MARGIN_BYTES` more are required).
-    """
-    try:
-        st = os.statvfs(directory)
-    except OSError:
-        return  # no statvfs here: the write itself will tell
-    free = st.f_bavail * st.f_frsize
-    if free < nbytes + SPACE_MARGIN_BYTES:
-        raise OSError(errno.ENOSPC, f"No space left on device (need {nbytes} bytes, "
-                      f"{free} free)", str(directory))
-
-
-def write_bytes_atomic(
-    path: str | Path, data: bytes | memoryview, *, check_space: bool = True
-) -> Path:
-    """Write ``data`` to ``path`` atomically (temporary file, fsync, rename).
-
-    The file gets mode ``0o666`` minus the process umask. If anything fails the temporary
-    file is removed and ``path`` is untouched; the ``OSError`` propagates.
-
-    Parameters
-    ----------
-    path : str or Path
-        Target file; its directory must exist.
-    data : bytes or memoryview
-        Content.
-    check_space : bool
-        Refuse (``ENOSPC``) before writing if the file system has not enough free space.
-
-    Returns
-    -------
-    Path
-        ``path``.
-    """
-    path = Path(path)
-    view = memoryview(data).cast("B")
-    if check_space:
-        check_free_space(path.parent, view.nbytes)
-    tmp = path.parent / f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.tmp"
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o666)
-    try:
-        try:
-            done = 0
-            while done < view.nbytes:
-                done += os.write(fd, view[done:])
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    return path
-
-
 def write_text_atomic(path: str | Path, text: str) -> Path:
     """:func:`write_bytes_atomic` of UTF-8 text.
 
@@ -214,92 +160,6 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
         ``path``.
     """
     return write_bytes_atomic(path, text.encode("utf-8"))
-
-
-def _clean_attrs(attrs: Mapping[str, Any]) -> dict[str, Any]:
-    """NetCDF attributes must be str, numbers or arrays of numbers: convert the rest."""
-    out: dict[str, Any] = {}
-    for k, v in attrs.items():
-        if isinstance(v, bool | np.bool_):
-            out[k] = int(v)
-        elif v is None:
-            out[k] = ""
-        elif isinstance(v, str | int | float | np.number):
-            out[k] = v
-        elif isinstance(v, list | tuple | np.ndarray) and np.asarray(v).dtype.kind in "iuf":
-            out[k] = np.asarray(v)
-        else:
-            out[k] = str(v)
-    return out
-
-
-def netcdf_bytes(ds: xr.Dataset, compress: bool = True) -> memoryview:
-    """Serialise ``ds`` to netCDF-4 (h5netcdf) in memory.
-
-    Attributes are made netCDF-safe the way :func:`seamanip.sim.results.write_netcdf`
-    does it (booleans to 0/1, None to ``""``, other objects to ``str``); with ``compress``
-    numeric variables of more than 16 values get zlib level 4 with shuffle (lossless).
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        The dataset.
-    compress : bool
-        Compress numeric variables.
-
-    Returns
-    -------
-    memoryview
-        The file's bytes.
-    """
-    ds = ds.copy()
-    ds.attrs = _clean_attrs(ds.attrs)
-    for v in (*ds.data_vars.values(), *ds.coords.values()):
-        v.attrs = _clean_attrs(v.attrs)
-    encoding = _encoding(ds, compress)
-    # xarray takes a write lock named after the target; with a dask.distributed client in
-    # this process (the sweep's) that is a distributed.Lock, which cannot be named after an
-    # in-memory buffer: serialise under the local scheduler (a plain threading lock).
-    try:
-        import dask
-
-        local = dask.config.set(scheduler="synchronous")
-    except ImportError:  # pragma: no cover  (dask comes with distributed)
-        local = contextlib.nullcontext()
-    with local:
-        data = ds.to_netcdf(engine="h5netcdf", encoding=encoding)
-    return memoryview(data)
-
-
-def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True) -> Path:
-    """Write ``ds`` to netCDF-4 atomically, HDF5 never writing to the disk itself.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        The dataset.
-    path : str or Path
-        Target file (its directory is created if missing).
-    compress : bool
-        See :func:`netcdf_bytes`.
-
-    Returns
-    -------
-    Path
-        ``path``.
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    return write_bytes_atomic(path, netcdf_bytes(ds, compress))
-
-
-def _encoding(ds: xr.Dataset, compress: bool) -> dict[str, dict[str, Any]]:
-    encoding = {}
-    if compress:
-        for name, v in {**ds.data_vars, **ds.coords}.items():
-            if v.dtype.kind in "iuf" and v.ndim > 0 and v.size > 16:
-                encoding[name] = {"zlib": True, "complevel": 4, "shuffle": True}
-    return encoding
 
 
 def write_netcdf_streamed(ds: xr.Dataset, path: str | Path, *, need_bytes: int,
@@ -339,11 +199,8 @@ def write_netcdf_streamed(ds: xr.Dataset, path: str | Path, *, need_bytes: int,
 
     path = Path(path)
     check_free_space(path.parent, need_bytes)
-    ds = ds.copy()
-    ds.attrs = _clean_attrs(ds.attrs)
-    for v in (*ds.data_vars.values(), *ds.coords.values()):
-        v.attrs = _clean_attrs(v.attrs)
-    encoding = _encoding(ds, compress)
+    ds = netcdf_safe(ds)
+    encoding = netcdf_encoding(ds, compress)
     for name, enc in encoding.items():
         v = ds[name]
         if v.ndim > 1 and v.dims[0] == "case":

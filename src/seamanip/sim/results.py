@@ -3,8 +3,16 @@
 Kinds build their ``RunResult.dataset`` with :func:`time_series_dataset` (or
 :func:`variable` for single arrays) so that every variable carries ``units`` and
 ``long_name`` attributes (CF conventions, UDUNITS unit strings). The scenario layer writes
-it with :func:`write_netcdf` (h5netcdf engine, atomic: written to a temporary file then
-renamed) and optionally :func:`write_csv`.
+it with :func:`write_netcdf` and optionally :func:`write_csv`.
+
+Files: :func:`write_netcdf` builds the netCDF-4 file in memory (h5netcdf into a buffer)
+and :func:`write_bytes_atomic` writes the bytes into a temporary file next to the target
+(mode ``0o666`` minus the umask, like any file the user's programs create), flushes it and
+renames it: a reader or a crash never sees a half-written file, and HDF5 never writes to
+the disk itself (into a full file system its failed writes crash the process, h5py issue
+#914). The standard library has the pieces (``os.open``, ``os.replace``) but no atomic
+write that keeps the umask; :mod:`seamanip.scenarios.output` builds its output safety on
+these functions.
 
 Determinism: the data written depends only on the dataset; the global attributes the
 layer adds (date) are the only run-to-run difference, so ``xarray.open_dataset`` of two
@@ -14,8 +22,10 @@ attributes are dropped, and the variables' bytes are identical.
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import os
-import tempfile
+import secrets
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -24,16 +34,23 @@ import numpy as np
 import xarray as xr
 
 __all__ = [
+    "SPACE_MARGIN_BYTES",
     "cf_problems",
+    "check_free_space",
+    "netcdf_bytes",
     "read_netcdf",
     "time_series_dataset",
     "variable",
+    "write_bytes_atomic",
     "write_csv",
     "write_netcdf",
 ]
 
 #: Global attributes that differ from run to run (ignored when comparing results).
 VOLATILE_ATTRS = ("date_created", "history")
+
+#: Free space kept in reserve beyond the bytes of a file about to be written [bytes].
+SPACE_MARGIN_BYTES = 64 * 1024
 
 
 def variable(
@@ -146,16 +163,166 @@ def _clean_attrs(attrs: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True) -> Path:
-    """Write ``ds`` to netCDF-4 (h5netcdf) atomically.
+def check_free_space(directory: Path, nbytes: int) -> None:
+    """Raise ``OSError(ENOSPC)`` if the file system of ``directory`` lacks ``nbytes``.
 
-    The file is written next to ``path`` under a temporary name and renamed, so a reader
-    (or a crash) never sees a half-written file.
+    Parameters
+    ----------
+    directory : Path
+        An existing directory.
+    nbytes : int
+        Bytes about to be written (:data:`SPACE_MARGIN_BYTES` more are required).
+    """
+    try:
+        st = os.statvfs(directory)
+    except OSError:
+        return  # no statvfs here: the write itself will tell
+    free = st.f_bavail * st.f_frsize
+    if free < nbytes + SPACE_MARGIN_BYTES:
+        raise OSError(errno.ENOSPC, f"No space left on device (need {nbytes} bytes, "
+                      f"{free} free)", str(directory))
+
+
+def write_bytes_atomic(
+    path: str | Path, data: bytes | memoryview, *, check_space: bool = True
+) -> Path:
+    """Write ``data`` to ``path`` atomically (temporary file, fsync, rename).
+
+    The file gets mode ``0o666`` minus the process umask, like any file a program creates
+    (``tempfile.mkstemp`` would make it ``0600``). If anything fails the temporary file is
+    removed and ``path`` is untouched; the ``OSError`` propagates.
+
+    Parameters
+    ----------
+    path : str or Path
+        Target file; its directory must exist.
+    data : bytes or memoryview
+        Content.
+    check_space : bool
+        Refuse (``ENOSPC``) before writing if the file system has not enough free space.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    path = Path(path)
+    view = memoryview(data).cast("B")
+    if check_space:
+        check_free_space(path.parent, view.nbytes)
+    tmp = path.parent / f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.tmp"
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o666)
+    try:
+        try:
+            done = 0
+            while done < view.nbytes:
+                done += os.write(fd, view[done:])
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def netcdf_encoding(ds: xr.Dataset, compress: bool) -> dict[str, dict[str, Any]]:
+    """The encoding :func:`netcdf_bytes` uses: zlib level 4 + shuffle on numeric arrays.
 
     Parameters
     ----------
     ds : xarray.Dataset
+        The dataset.
+    compress : bool
+        False: no compression (empty encoding).
+
+    Returns
+    -------
+    dict
+        ``name -> {"zlib": True, "complevel": 4, "shuffle": True}`` for numeric variables
+        of more than 16 values.
+    """
+    encoding = {}
+    if compress:
+        for name, v in {**ds.data_vars, **ds.coords}.items():
+            if v.dtype.kind in "iuf" and v.ndim > 0 and v.size > 16:
+                encoding[name] = {"zlib": True, "complevel": 4, "shuffle": True}
+    return encoding
+
+
+def netcdf_safe(ds: xr.Dataset) -> xr.Dataset:
+    """A shallow copy of ``ds`` whose attributes netCDF can store.
+
+    Booleans become 0/1, None ``""``, lists of numbers arrays, other objects ``str``.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The dataset.
+
+    Returns
+    -------
+    xarray.Dataset
+    """
+    ds = ds.copy()
+    ds.attrs = _clean_attrs(ds.attrs)
+    for v in (*ds.data_vars.values(), *ds.coords.values()):
+        v.attrs = _clean_attrs(v.attrs)
+    return ds
+
+
+def netcdf_bytes(ds: xr.Dataset, compress: bool = True) -> memoryview:
+    """Serialise ``ds`` to netCDF-4 (h5netcdf) in memory.
+
+    Attributes are made netCDF-safe (:func:`netcdf_safe`); with ``compress`` numeric
+    variables of more than 16 values get zlib level 4 with shuffle (lossless,
+    deterministic).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The dataset.
+    compress : bool
+        Compress numeric variables.
+
+    Returns
+    -------
+    memoryview
+        The file's bytes.
+    """
+    ds = netcdf_safe(ds)
+    encoding = netcdf_encoding(ds, compress)
+    # xarray takes a write lock named after the target; with a dask.distributed client in
+    # this process (a sweep's) that is a distributed.Lock, which cannot be named after an
+    # in-memory buffer: serialise under the local scheduler (a plain threading lock).
+    try:
+        import dask
+
+        local = dask.config.set(scheduler="synchronous")
+    except ImportError:  # pragma: no cover  (dask comes with distributed)
+        local = contextlib.nullcontext()
+    with local:
+        data = ds.to_netcdf(engine="h5netcdf", encoding=encoding)
+    return memoryview(data)
+
+
+def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True) -> Path:
+    """Write ``ds`` to netCDF-4 (h5netcdf) atomically, HDF5 never writing to the disk.
+
+    The dataset is serialised in memory (:func:`netcdf_bytes`) and the bytes written by
+    :func:`write_bytes_atomic`: a temporary file next to ``path`` (mode ``0o666`` minus
+    the umask), flushed and renamed, so a reader (or a crash) never sees a half-written
+    file, and a full disk is one ``OSError`` (``ENOSPC``), not HDF5's crash in its
+    deallocators (h5py issue #914).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The dataset.
     path : str or Path
+        Target file (its directory is created if missing).
     compress : bool
         zlib level 4 with shuffle on numeric variables (lossless, deterministic).
 
@@ -166,24 +333,7 @@ def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True) -> Pat
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    ds = ds.copy()
-    ds.attrs = _clean_attrs(ds.attrs)
-    for v in (*ds.data_vars.values(), *ds.coords.values()):
-        v.attrs = _clean_attrs(v.attrs)
-    encoding = {}
-    if compress:
-        for name, v in {**ds.data_vars, **ds.coords}.items():
-            if v.dtype.kind in "iuf" and v.ndim > 0 and v.size > 16:
-                encoding[name] = {"zlib": True, "complevel": 4, "shuffle": True}
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_bytes_atomic(path, netcdf_bytes(ds, compress))
 
 
 def read_netcdf(path: str | Path) -> xr.Dataset:
