@@ -39,7 +39,7 @@ bookkeeping: electrical input = copper loss + friction loss + change of kinetic 
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -52,7 +52,7 @@ from seamanip.control.sensors import Sensor, SensorBank
 Array = NDArray[np.float64]
 
 __all__ = ["ActiveHeaveCompensation", "ahc_drum_speed", "simulate_prescribed",
-           "seen_motion_amplitude"]
+           "seen_motion_amplitude", "WinchSpeedController"]
 
 
 @dataclass(frozen=True)
@@ -277,3 +277,102 @@ def seen_motion_amplitude(t: Array, z: Array, omega: float) -> float:
     M = np.column_stack([np.cos(omega * t), np.sin(omega * t), np.ones_like(t)])
     coef = np.linalg.lstsq(M, z, rcond=None)[0]
     return float(np.hypot(coef[0], coef[1]))
+
+
+@dataclass
+class WinchSpeedController:
+    """The winch's drum-speed reference in the run loop: payout and (optionally) AHC.
+
+    A controller of :func:`seamanip.sim.loop.simulate` for a system with the input
+    ``winch_speed`` (e.g. :class:`seamanip.systems.ship_rov_chain.ShipRovChain`), every
+    ``ahc.sample_time``::
+
+        L_ref(t) = L0 + int_0^t v_pay,     v_pay = payout_speed while L_ref < L_final
+        omega_ref = clip((v_pay - c v_meas - k_L (L - L_ref(t))) / R, +-omega_lim)
+
+    with ``c = 1`` when compensating (:func:`ahc_drum_speed`'s law plus the payout feed-
+    forward) and ``c = 0`` otherwise (payout with the length hold alone). Reads the
+    sensors ``ahc.signal`` (the tip's vertical velocity, NED) and ``winch_length``; writes
+    ``winch_speed`` and the internal signals ``length_ref`` and ``speed_cut`` (1 when the
+    reference was cut at ``omega_lim``).
+
+    Parameters
+    ----------
+    winch : Winch
+        The winch (drum radius, speed limit).
+    ahc : ActiveHeaveCompensation
+        Gains, sample time, speed limit.
+    initial_length : float
+        ``L0`` [m].
+    compensate : bool
+        Cancel the measured tip velocity (active heave compensation).
+    payout_speed : float
+        Line speed of the payout [m/s] (>= 0; 0: hold the length).
+    final_length : float or None
+        Length at which the payout stops [m] (None: ``L0``).
+    name : str
+        Controller name.
+    """
+
+    winch: Winch
+    ahc: ActiveHeaveCompensation
+    initial_length: float
+    compensate: bool = True
+    payout_speed: float = 0.0
+    final_length: float | None = None
+    name: str = "winch"
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.payout_speed) and self.payout_speed >= 0):
+            raise ValueError(f"WinchSpeedController: payout_speed = {self.payout_speed!r} "
+                             "m/s; allowed: finite and >= 0")
+        self.rate_hz = 1.0 / self.ahc.sample_time
+
+    def reset(self) -> None:
+        """Nothing to forget: the law has no state besides the time."""
+
+    def length_reference(self, t: float) -> tuple[float, float]:
+        """``L_ref(t)`` [m] and its rate [m/s].
+
+        Parameters
+        ----------
+        t : float
+            Time [s] since the start.
+
+        Returns
+        -------
+        (float, float)
+        """
+        L0 = float(self.initial_length)
+        L1 = L0 if self.final_length is None else float(self.final_length)
+        v = self.payout_speed
+        if v == 0.0 or L1 <= L0:
+            return L0, 0.0
+        t_end = (L1 - L0) / v
+        return (L0 + v * t, v) if t < t_end else (L1, 0.0)
+
+    def step(self, t: float, m: Mapping[str, Array]) -> dict[str, Array]:
+        """One sample.
+
+        Parameters
+        ----------
+        t : float
+            Sampling instant [s].
+        m : mapping
+            ``ahc.signal`` (1,) [m/s] and ``winch_length`` (1,) [m].
+
+        Returns
+        -------
+        dict
+            ``winch_speed`` (1,) [rad/s], ``length_ref`` (1,) [m], ``speed_cut`` (1,).
+        """
+        L_ref, v_pay = self.length_reference(t)
+        v = float(np.asarray(m[self.ahc.signal]).reshape(-1)[0]) if self.compensate else 0.0
+        L = float(np.asarray(m["winch_length"]).reshape(-1)[0])
+        # ahc_drum_speed's law with the payout's feed-forward added before the limit
+        w_raw = (v_pay - v - self.ahc.length_gain * (L - L_ref)) / self.winch.drum_radius
+        lim = _omega_lim(self.ahc, self.winch)
+        wc = float(np.clip(w_raw, -lim, lim))
+        cut = wc != w_raw
+        return {"winch_speed": np.array([wc]), "length_ref": np.array([L_ref]),
+                "speed_cut": np.array([float(cut)])}

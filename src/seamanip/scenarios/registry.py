@@ -15,6 +15,7 @@ KINDS: dict[str, str] = {
     "rov_camera_stabilised": "seamanip.scenarios.kinds.rov_camera_stabilised",
     "ship_arm_aiming": "seamanip.scenarios.kinds.ship_arm_aiming",
     "assembly": "seamanip.scenarios.kinds.assembly",
+    "ship_rov": "seamanip.scenarios.kinds.ship_rov",
 }
 
 
