@@ -76,12 +76,14 @@ def test_fast_equals_reference_moving_top_waves(mode):
     T = 0.2
     top = _heaving_top(T)
     base = rs.paper000_system(tether=True, lock_roll_trim=False, winch=True)
-    s = dataclasses.replace(base, tether_top=top.state(0.0)[0],
+    # with the compensator the line's top hangs from its rod, 2 m below the tip
+    s = dataclasses.replace(base, tether_top=top.state(0.0)[0] + [0.0, 0.0, 2.0 * (mode ==
+                                                                             "passive")],
                             winch_command=WinchCommand("speed", 0.0) if mode == "active"
                             else None)
     x0 = rs.initial_state(s, (0.0, 40.0, 60.0), (0.0, 0.0, np.pi / 2))
     waves = WaveField.regular(1.0, 0.8, direction_ned=0.3, depth=750.0)
-    phc = (PassiveHeaveCompensator.from_design(497.0, 80.0, 20.0, 4.0, piston_area=2e-3)
+    phc = (PassiveHeaveCompensator.from_design(550.0, 80.0, 20.0, 4.0, piston_area=2e-3)
            if mode == "passive" else None)
     runs = []
     for impl in ("fast", "reference"):
@@ -136,3 +138,19 @@ def test_tip_heave_std_through_the_chain_equals_frequency_domain():
                           stiffness_ext=model.stiffness - db.stiffness)
     print(f"tip heave std: chain {np.std(z):.5f} m, frequency domain {fd['position'][2]:.5f} m")
     assert np.std(z) == pytest.approx(fd["position"][2], rel=0.02)
+
+
+def test_compensator_scalar_rhs_equals_the_vectorised_one():
+    from seamanip.actuators.heave_compensator import (
+        PassiveHeaveCompensator,
+        phc_rhs,
+        phc_rhs_scalar,
+    )
+
+    phc = PassiveHeaveCompensator.from_design(550.0, 80.0, 20.0, 4.0, piston_area=2e-3)
+    rng = np.random.default_rng(3)
+    for s, sd, az, T in zip(rng.uniform(-0.05, 4.05, 200), rng.normal(0, 1, 200),
+                            rng.normal(0, 2, 200), rng.uniform(0, 200, 200), strict=True):
+        ref = phc_rhs(phc, [s, sd], az, T)
+        got = phc_rhs_scalar(phc, float(s), float(sd), float(az), float(T))
+        assert np.allclose(got, ref, rtol=1e-12, atol=1e-9)

@@ -48,6 +48,7 @@ State layout: ``x = [s, s']`` [m, m/s].
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -58,7 +59,8 @@ from seamanip.frames import G_PAPERS
 Array = NDArray[np.float64]
 
 __all__ = ["PassiveHeaveCompensator", "gas_force", "gas_stiffness", "static_stroke",
-           "natural_period", "end_stop_force", "at_end_stop", "phc_rhs", "top_kinematics",
+           "natural_period", "end_stop_force", "at_end_stop", "phc_rhs", "phc_rhs_scalar",
+           "top_kinematics",
            "max_stable_step"]
 
 
@@ -318,6 +320,39 @@ def phc_rhs(phc: PassiveHeaveCompensator, x: ArrayLike, tip_acc_z: ArrayLike,
     f = (m * phc.g + np.asarray(line_tension, dtype=float) - gas_force(phc, s)
          - phc.damping * sd + end_stop_force(phc, s, sd))
     return np.stack([sd, f / m - np.asarray(tip_acc_z, dtype=float)], axis=-1)
+
+
+def phc_rhs_scalar(phc: PassiveHeaveCompensator, s: float, s_dot: float, tip_acc_z: float,
+                   line_tension: float) -> tuple[float, float]:
+    """:func:`phc_rhs` for one state with python floats (the sub-cycle of a chain).
+
+    The same terms as :func:`phc_rhs` (gas force, damper, end stops), evaluated without
+    numpy's per-call overhead; tested equal to it.
+
+    Parameters
+    ----------
+    phc : PassiveHeaveCompensator
+    s, s_dot : float
+        Stroke [m] and its rate [m/s].
+    tip_acc_z : float
+        Vertical acceleration of the tip [m/s^2], NED.
+    line_tension : float
+        The line's downward pull on the rod [N].
+
+    Returns
+    -------
+    (float, float)
+        ``(s', s'')``.
+    """
+    m = phc.piston_mass
+    f_gas = phc.precharge_pressure * (phc.gas_volume / (phc.gas_volume - phc.piston_area * s)
+                                      ) ** phc.polytropic_exponent * phc.piston_area
+    f = m * phc.g + line_tension - f_gas - phc.damping * s_dot
+    if s < 0.0 or s > phc.stroke:
+        c = 2.0 * phc.stop_damping_ratio * math.sqrt(phc.stop_stiffness * m)
+        pen = s if s < 0.0 else s - phc.stroke
+        f += -phc.stop_stiffness * pen - c * s_dot
+    return s_dot, f / m - tip_acc_z
 
 
 def top_kinematics(x: ArrayLike, tip_pos: ArrayLike, tip_vel: ArrayLike) -> tuple[Array, Array]:

@@ -325,7 +325,9 @@ class ShipRovChain(StepBound):
             ins.append(Input("winch_speed", (1,), "rad s-1", -lim, lim, 0.0,
                              "winch drum speed reference (positive pays out)"))
         self.inputs = tuple(ins)
-        self.tension_log: list[tuple[float, float, float, float, float]] = []
+        #: per macro step: end time, max and min of the tip's end load, max and min of the
+        #: vehicle's end load, min of the first and of the last segment tension [s, N]
+        self.tension_log: list[tuple[float, ...]] = []
         self.last_advance_info: dict[str, int] = {}
 
     # ------------------------------------------------------------------ protocol
@@ -348,15 +350,14 @@ class ShipRovChain(StepBound):
         if self.compensator is None:
             return x.copy()
         if compensator_state is None:
-            from seamanip.actuators.heave_compensator import static_stroke
-
-            phc = self.compensator
-            el = self._end_loads(0.0, x, np.zeros(2))
-            # the gas holds the rod's weight and the line's pull
-            s0 = static_stroke(phc, el.top_end_load + phc.piston_mass * phc.g)
-            el = self._end_loads(0.0, x, np.array([s0, 0.0]))
-            s0 = static_stroke(phc, el.top_end_load + phc.piston_mass * phc.g)
-            compensator_state = (s0, 0.0)
+            # the rod where the static shape put the line's top: tether_top = tip + s e_z
+            s_top = float(self.model.tether_top[2] - self.top.state(0.0)[0][2])
+            if not 0.0 <= s_top <= self.compensator.stroke:
+                raise ValueError(f"ShipRovChain: the tether's top is {s_top:.4g} m below the "
+                                 f"tip at t = 0; allowed: within the compensator's stroke "
+                                 f"[0, {self.compensator.stroke:g}] m (build the system with "
+                                 "tether_top = tip + s_static e_z)")
+            compensator_state = (s_top, 0.0)
         return np.concatenate([x, np.asarray(compensator_state, float)])
 
     def _top(self, t: float, xc: Array | None) -> tuple[Array, Array]:
@@ -570,7 +571,7 @@ class ShipRovChain(StepBound):
                                       (er.loads.bottom_force, M_end, er.loads.top_tension))
         else:
             yy, xc_new, lh, le, log = self._subcycle(t, y, xc, topc, p_a, v_a, a0, cur, Lw,
-                                                     Lwd, h, m_sub, M_end)
+                                                     Lwd, h, m_sub, M_end, H)
             loads = mr.SubcycledLoads(yy, lh, le)
         self.last_advance_info = {"tether_substeps": m_sub}
 
@@ -589,20 +590,21 @@ class ShipRovChain(StepBound):
             a = np.array(log)
             self.tension_log.append((t + H, float(a[:, 0].max()), float(a[:, 0].min()),
                                      float(a[:, 1].max()), float(a[:, 1].min()),
-                                     float(min(a[:, 2].min(), a[:, 3].min()))))
+                                     float(a[:, 2].min()), float(a[:, 3].min())))
         return out
 
     def _subcycle(self, t: float, y: Array, xc: Array | None, topc: Array, p_a: Array,
                   v_a: Array, a0: Array, cur: Array, Lw: float, Lwd: float, h: float,
-                  m_sub: int, M_end: Array):  # noqa: ANN202
+                  m_sub: int, M_end: Array, H: float):  # noqa: ANN202
         """RK4 sub-steps of the tether (with the rod ``[s, s']`` when ``xc`` is given).
 
         The stages are those of :func:`seamanip.systems.rov_system.subcycle_tether`; with
         the compensator one RK4 on ``[tether; rod]``, the rod driven by ``|F_0|`` at every
-        stage. Returns the states, the loads at ``H/2`` and ``H`` and the end loads after
-        every sub-step.
+        stage and by the tip's vertical acceleration, linear over the macro step. Returns
+        the states, the loads at ``H/2`` and ``H`` and the end loads at every sub-step
+        boundary.
         """
-        from seamanip.actuators.heave_compensator import phc_rhs
+        from seamanip.actuators.heave_compensator import phc_rhs_scalar
 
         s = self.model
         tm = s.tether
@@ -610,8 +612,10 @@ class ShipRovChain(StepBound):
         waves = self.waves
         fast = self.fast
         kern = self.rov._kern
+        az0 = float(self.top.state(t)[2][2])
+        daz = (float(self.top.state(t + H)[2][2]) - az0) / H
 
-        def f(sub: float, yy: Array, xcc: Array | None, loads: bool = True
+        def f(sub: float, yy: Array, xcc: Array | None, loads: bool
               ) -> tuple[Array, Array | None, tl.EndLoads | None]:
             pt, vt = _poly(topc, sub)
             if xcc is not None:
@@ -623,37 +627,41 @@ class ShipRovChain(StepBound):
                                   v_a + a0 * sub, cur, Lw + Lwd * sub, Lwd, waves, t + sub)
             if fast:
                 dy, el = kern.rhs_and_end_loads_fast(tm, yy, inp)
-            elif loads:
+            elif loads or xcc is not None:
                 dy, el = tl.rhs(tm, yy, inp), tl.end_loads(tm, yy, inp)
             else:
                 dy, el = tl.rhs(tm, yy, inp), None
             if xcc is None:
                 return dy, None, el
-            az = self.top.state(t + sub)[2][2]
-            return dy, phc_rhs(phc, xcc, az, el.top_end_load), el
+            dc = phc_rhs_scalar(phc, float(xcc[0]), float(xcc[1]), az0 + daz * sub,
+                                el.top_end_load)
+            return dy, np.array(dc), el
+
+        def entry(el: tl.EndLoads) -> tuple[float, float, float, float]:
+            return (el.top_end_load, el.bottom_end_load, el.first_segment_tension,
+                    el.last_segment_tension)
 
         yy, cc = y, xc
         log = []
         lh = None
         for j in range(m_sub):
             s0 = j * h
-            if cc is None:
-                d1 = f(s0, yy, None, False)[0]
-                d2 = f(s0 + 0.5 * h, yy + 0.5 * h * d1, None, False)[0]
-                d3 = f(s0 + 0.5 * h, yy + 0.5 * h * d2, None, False)[0]
-                d4 = f(s0 + h, yy + h * d3, None, False)[0]
-            else:
-                d1, e1, _ = f(s0, yy, cc)
-                d2, e2, _ = f(s0 + 0.5 * h, yy + 0.5 * h * d1, cc + 0.5 * h * e1)
-                d3, e3, _ = f(s0 + 0.5 * h, yy + 0.5 * h * d2, cc + 0.5 * h * e2)
-                d4, e4, _ = f(s0 + h, yy + h * d3, cc + h * e3)
+            d1, e1, el1 = f(s0, yy, cc, True)
+            if j > 0 and el1 is not None:
+                log.append(entry(el1))  # the loads at this sub-step boundary
+            d2, e2, _ = f(s0 + 0.5 * h, yy + 0.5 * h * d1,
+                          None if cc is None else cc + 0.5 * h * e1, False)
+            d3, e3, _ = f(s0 + 0.5 * h, yy + 0.5 * h * d2,
+                          None if cc is None else cc + 0.5 * h * e2, False)
+            d4, e4, _ = f(s0 + h, yy + h * d3, None if cc is None else cc + h * e3, False)
+            if cc is not None:
                 cc = cc + h / 6.0 * (e1 + 2.0 * e2 + 2.0 * e3 + e4)
             yy = yy + h / 6.0 * (d1 + 2.0 * d2 + 2.0 * d3 + d4)
-            _, _, el = f(s0 + h, yy, cc)
-            log.append((el.top_end_load, el.bottom_end_load, el.first_segment_tension,
-                        el.last_segment_tension))
             if j + 1 == m_sub // 2:
+                el = f(s0 + h, yy, cc, True)[2]
                 lh = (el.bottom_force, M_end, el.top_tension)
+        el = f(m_sub * h, yy, cc, True)[2]
+        log.append(entry(el))
         le = (el.bottom_force, M_end, el.top_tension)
         return yy, cc, lh, le, log
 

@@ -21,8 +21,11 @@ sea state, the heading and the winch mode; sweep parameters are dotted table pat
 (``[[bodies]]``), which a dotted path cannot address. The blocks are the same.
 
 Outputs (results.nc): tensions at the tip and at the vehicle (at the output samples and
-their maxima/minima over each output interval from every half macro step), the smallest
-segment tension (slack), tip and vehicle motion, vehicle excursion from the station point,
+their maxima/minima over each output interval from every half macro step), the end
+segments' tensions (slack at the tip, the snatch hazard of the line over the A-frame,
+is what the limits judge; slack at the vehicle's end and in the loose catenary of a
+neutrally buoyant tethered vehicle, a slack-tether operation by design, are reported, not
+judged), tip and vehicle motion, vehicle excursion from the station point,
 camera pointing error (angle between the optical axis and the line of sight to the
 target), winch length, line speed, electrical power and energy, compensator stroke.
 Summary: their extremes after ``simulation.settle_s``, slack events and the snap loads
@@ -115,7 +118,7 @@ class Compensator(ScenarioModel):
     """Passive heave compensator (gas spring + damper in series at the tip)."""
 
     natural_period_s: PositiveFloat = param(20.0, unit="s", description="natural period")
-    stroke_m: PositiveFloat = param(4.0, unit="m", description="stroke")
+    stroke_m: PositiveFloat = param(6.0, unit="m", description="stroke")
     piston_mass_kg: PositiveFloat = param(50.0, unit="kg", description="rod and sheave")
     damping_ratio: NonNegativeFloat = param(0.1, unit="1", description="damper")
     piston_area_m2: PositiveFloat = param(2e-3, unit="m2", description="piston area")
@@ -169,7 +172,7 @@ class Autopilot(ScenarioModel):
 
     enabled: bool = param(True, description="hold station")
     rate_hz: PositiveFloat = param(10.0, unit="Hz", description="sampling rate")
-    bandwidth_rad_s: PositiveFloat = param(0.6, unit="rad s-1", description="loop bandwidth")
+    bandwidth_rad_s: PositiveFloat = param(0.8, unit="rad s-1", description="loop bandwidth")
 
 
 class Camera(ScenarioModel):
@@ -191,8 +194,8 @@ class Limits(ScenarioModel):
     excursion_m: PositiveFloat = param(2.0, unit="m", description="vehicle excursion")
     camera_error_deg: PositiveFloat = param(0.5, unit="degree",
                                             description="camera pointing error")
-    slack_tension_N: NonNegativeFloat = param(0.0, unit="N", description="a segment at or "
-                                              "below this tension is slack")
+    slack_tension_N: NonNegativeFloat = param(0.0, unit="N", description="the segment at "
+                                              "the tip at or below this tension is slack")
     snap_window_s: PositiveFloat = param(5.0, unit="s",
                                          description="window after a slack event")
 
@@ -335,8 +338,8 @@ def build(cfg: Config):  # noqa: ANN201
     off = np.asarray(cfg.vehicle.lowering_offset_from_tip_m if lowering
                      else cfg.vehicle.offset_from_tip_m, float)
     p0 = top.state(0.0)[0]
-    station = tip0 + off
-    start = p0 + off
+    station = tip0 + off  # relative to the tip at rest; the vehicle starts there
+    start = station
     L_final = cfg.umbilical.length_m
     L0 = cfg.phase.initial_length_m if lowering else L_final
     rho = 1025.0
@@ -361,17 +364,25 @@ def build(cfg: Config):  # noqa: ANN201
     q_ref = None if camera else (lambda t: (zero, zero, zero))
     phc = None
     if mode == "passive":
-        from seamanip.tether import lumped_mass as tl_
+        import dataclasses
 
-        el = tl_.end_loads(tm, x_rov[system.layout.tether], rs._tether_inputs(
-            system, x_rov[system.layout.pos], fr.rpy_to_matrix((0.0, 0.0, yaw)),
-            np.zeros(6), x=x_rov))
+        base = rs._tether_inputs(system, x_rov[system.layout.pos],
+                                 fr.rpy_to_matrix((0.0, 0.0, yaw)), np.zeros(6), x=x_rov)
+        # the static pull with the line in air above the still surface (dry nodes)
+        calm = WaveField.regular(0.0, 0.8, depth=sea.depth_m)
+        el = tl.end_loads(tm, x_rov[system.layout.tether], tl.TetherInputs(
+            base.top_pos, base.top_vel, base.bottom_pos, base.bottom_vel, base.current,
+            base.length, 0.0, calm, 0.0))
         c = cfg.winch.passive
-        W = el.top_end_load + c.piston_mass_kg * fr.G_PAPERS
+        W = el.top_end_load + c.piston_mass_kg * fr.G_PAPERS  # the gas holds rod and line
         M = c.piston_mass_kg + tm.line.mass_per_length * L_final
         phc = PassiveHeaveCompensator.from_design(
             W, M, c.natural_period_s, c.stroke_m, piston_area=c.piston_area_m2,
             damping_ratio=c.damping_ratio, piston_mass=c.piston_mass_kg)
+        # the line's top hangs from the rod at mid-stroke: the static shape from there
+        system = dataclasses.replace(system, tether_top=p0 + np.array([0.0, 0.0,
+                                                                        0.5 * c.stroke_m]))
+        x_rov = rs.initial_state(system, start, (0.0, 0.0, yaw))
     plant = ShipRovChain(system, top, waves=field, compensator=phc, winch_input=winch_input,
                          q_ref=q_ref, u0=np.zeros(len(veh.thrusters)),
                          implementation=s.implementation, x_ref=x_rov)
@@ -400,8 +411,21 @@ def build(cfg: Config):  # noqa: ANN201
                           mass=Md[2]),
                  ap.AxisLoop("heading", yaw, ap.pid_from_poles(Md[5], w), ref_omega=w / 2,
                           mass=Md[5])]
+        # the pilot trims for the umbilical's static pull on the vehicle (feed-forward of
+        # its wrench at the start, body axes); the integrators take the rest
+        Lr = system.layout
+        base = rs._tether_inputs(system, x_rov[Lr.pos], fr.rpy_to_matrix((0.0, 0.0, yaw)),
+                                 np.zeros(6), x=x_rov)
+        calm = WaveField.regular(0.0, 0.8, depth=sea.depth_m)
+        F = tl.end_loads(tm, x_rov[Lr.tether], tl.TetherInputs(
+            base.top_pos, base.top_vel, base.bottom_pos, base.bottom_vel, base.current,
+            base.length, 0.0, calm, 0.0)).bottom_force
+        Fb = fr.rpy_to_matrix((0.0, 0.0, yaw)).T @ F
+        Mb = np.cross(veh.tether_point, Fb)
+        bias = {"surge": -float(Fb[0]), "heave": -float(Fb[2]), "yaw": -float(Mb[2])}
         controllers.append(ap.Autopilot(veh, rho, loops, ("surge", "heave", "yaw"),
-                              rate_hz=cfg.autopilot.rate_hz, name="autopilot"))
+                                        rate_hz=cfg.autopilot.rate_hz, tau_bias=bias,
+                                        name="autopilot"))
         sensors += [Sensor("position_ned", noise_std=0.01), Sensor("rpy", noise_std=1e-3)]
     if camera:
         c = cfg.camera
@@ -444,6 +468,8 @@ def _dataset(cfg: Config, b: dict, r) -> object:  # noqa: ANN001
     top_load = np.empty(n)
     veh_load = np.empty(n)
     min_seg = np.empty(n)
+    first_seg = np.empty(n)
+    last_seg = np.empty(n)
     pos = np.empty((n, 3))
     rpy = np.empty((n, 3))
     cam_err = np.empty(n)
@@ -466,6 +492,8 @@ def _dataset(cfg: Config, b: dict, r) -> object:  # noqa: ANN001
         top_load[i] = el.top_end_load
         veh_load[i] = el.bottom_end_load
         min_seg[i] = float(np.min(nf.tension))
+        first_seg[i] = el.first_segment_tension
+        last_seg[i] = el.last_segment_tension
         o = rov_outputs(s, x)
         pos[i] = o["position_ned"]
         rpy[i] = o["hull_rpy"]
@@ -477,9 +505,9 @@ def _dataset(cfg: Config, b: dict, r) -> object:  # noqa: ANN001
         power[i] = winch_power(s.winch, x[L.winch], cmd, el.first_segment_tension)["electrical"]
     energy = np.concatenate([[0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(t))])
     # extremes over each output interval from the half-macro-step log
-    lg = np.array(plant.tension_log) if plant.tension_log else np.zeros((0, 6))
-    tmax, tmin, vmax, vmin, smin = (top_load.copy(), top_load.copy(), veh_load.copy(),
-                                    veh_load.copy(), min_seg.copy())
+    lg = np.array(plant.tension_log) if plant.tension_log else np.zeros((0, 7))
+    tmax, tmin, vmax, vmin, fmin, lmin = (top_load.copy(), top_load.copy(), veh_load.copy(),
+                                          veh_load.copy(), first_seg.copy(), last_seg.copy())
     if lg.size:
         idx = np.searchsorted(t, lg[:, 0] - 1e-9)
         idx = np.clip(idx, 0, n - 1)
@@ -487,7 +515,8 @@ def _dataset(cfg: Config, b: dict, r) -> object:  # noqa: ANN001
         np.minimum.at(tmin, idx, lg[:, 2])
         np.maximum.at(vmax, idx, lg[:, 3])
         np.minimum.at(vmin, idx, lg[:, 4])
-        np.minimum.at(smin, idx, lg[:, 5])
+        np.minimum.at(fmin, idx, lg[:, 5])
+        np.minimum.at(lmin, idx, lg[:, 6])
     exc = np.linalg.norm(pos - b["station"], axis=1)
     series = {
         "tip_position": (tip, "m", "crane tip position, NED", ("time", "axis")),
@@ -502,8 +531,13 @@ def _dataset(cfg: Config, b: dict, r) -> object:  # noqa: ANN001
         "tension_vehicle": (veh_load, "N", "end load of the umbilical at the vehicle"),
         "tension_vehicle_max": (vmax, "N", "largest vehicle end load over the interval"),
         "tension_vehicle_min": (vmin, "N", "smallest vehicle end load over the interval"),
-        "segment_tension_min": (smin, "N", "smallest segment tension (all segments at the "
-                                "samples, end segments every half macro step)"),
+        "tip_segment_tension_min": (fmin, "N", "smallest tension of the segment at the tip "
+                                    "over the output interval (every half macro step): "
+                                    "slack when zero"),
+        "vehicle_segment_tension_min": (lmin, "N", "smallest tension of the segment at the "
+                                        "vehicle over the output interval"),
+        "segment_tension_min": (min_seg, "N", "smallest tension of all segments at the "
+                                "sample (interior slack of the catenary)"),
         "camera_error": (cam_err, "rad", "angle between the optical axis and the line of "
                          "sight to the target"),
         "winch_length": (length, "m", "free (paid-out) length"),
@@ -529,7 +563,8 @@ def _dataset(cfg: Config, b: dict, r) -> object:  # noqa: ANN001
         "phase": cfg.phase.type, "safe_working_load_N": cfg.limits.safe_working_load_N,
         "excursion_limit_m": cfg.limits.excursion_m,
         "camera_error_limit_deg": cfg.limits.camera_error_deg,
-        "settle_s": cfg.simulation.settle_s})
+        "settle_s": cfg.simulation.settle_s,
+        **({"compensator_stroke_m": plant.compensator.stroke} if plant.compensator else {})})
 
 
 def chain_summary(ds, lim: Limits, settle_s: float) -> dict:  # noqa: ANN001
@@ -550,20 +585,28 @@ def chain_summary(ds, lim: Limits, settle_s: float) -> dict:  # noqa: ANN001
     """
     t = ds["time"].values
     k = t >= t[0] + settle_s
-    smin = ds["segment_tension_min"].values
-    slack = smin <= lim.slack_tension_N
-    tk = t[k]
-    sk = slack[k]
-    starts = np.flatnonzero(sk & ~np.concatenate([[False], sk[:-1]]))
-    ends = np.flatnonzero(~sk & np.concatenate([[False], sk[:-1]]))
+    dt = float(t[1] - t[0]) if t.size > 1 else 0.0
     tmax = ds["tension_tip_max"].values[k]
-    snaps = []
-    for i in starts:
-        e = ends[ends > i]
-        t_end = tk[e[0]] if e.size else tk[-1]
-        w = (tk >= t_end) & (tk <= t_end + lim.snap_window_s)
-        if np.any(w):
-            snaps.append(float(tmax[w].max()))
+    tk = t[k]
+
+    def events(tension: np.ndarray) -> tuple[np.ndarray, list[float]]:
+        sk = tension[k] <= lim.slack_tension_N
+        starts = np.flatnonzero(sk & ~np.concatenate([[False], sk[:-1]]))
+        ends = np.flatnonzero(~sk & np.concatenate([[False], sk[:-1]]))
+        snaps = []
+        for i in starts:
+            e = ends[ends > i]
+            t_end = tk[e[0]] if e.size else tk[-1]
+            w = (tk >= t_end) & (tk <= t_end + lim.snap_window_s)
+            if np.any(w):
+                snaps.append(float(tmax[w].max()))
+        return sk, snaps
+
+    smin = ds["tip_segment_tension_min"].values
+    sk, snaps = events(smin)
+    starts = np.flatnonzero(sk & ~np.concatenate([[False], sk[:-1]]))
+    vsk, vsnaps = events(ds["vehicle_segment_tension_min"].values)
+    vstarts = np.flatnonzero(vsk & ~np.concatenate([[False], vsk[:-1]]))
     cam = np.rad2deg(ds["camera_error"].values[k])
     exc = ds["excursion"].values[k]
     tip_z = ds["tip_position"].values[k, 2]
@@ -575,10 +618,17 @@ def chain_summary(ds, lim: Limits, settle_s: float) -> dict:  # noqa: ANN001
         "tension_tip_std_N": float(ds["tension_tip"].values[k].std()),
         "tension_vehicle_max_N": float(ds["tension_vehicle_max"].values[k].max()),
         "tension_vehicle_min_N": float(ds["tension_vehicle_min"].values[k].min()),
-        "segment_tension_min_N": float(smin[k].min()),
+        "tip_segment_tension_min_N": float(smin[k].min()),
         "slack_events": int(starts.size),
-        "slack_time_s": float(np.sum(sk) * (t[1] - t[0]) if t.size > 1 else 0.0),
+        "slack_time_s": float(np.sum(sk) * dt),
         "snap_load_max_N": float(max(snaps)) if snaps else 0.0,
+        "vehicle_segment_tension_min_N": float(ds["vehicle_segment_tension_min"].values[k]
+                                               .min()),
+        "vehicle_slack_events": int(vstarts.size),
+        "vehicle_slack_time_s": float(np.sum(vsk) * dt),
+        "vehicle_snap_load_max_N": float(max(vsnaps)) if vsnaps else 0.0,
+        "interior_slack_time_s": float(np.sum(ds["segment_tension_min"].values[k]
+                                              <= lim.slack_tension_N) * dt),
         "tip_heave_std_m": float(np.std(tip_z)),
         "tip_heave_range_m": float(np.ptp(tip_z)),
         "vehicle_motion_std_m": np.std(veh, axis=0).tolist(),
@@ -594,6 +644,8 @@ def chain_summary(ds, lim: Limits, settle_s: float) -> dict:  # noqa: ANN001
     if "compensator_stroke" in ds:
         st = ds["compensator_stroke"].values[k]
         out["compensator_stroke_range_m"] = [float(st.min()), float(st.max())]
+        out["compensator_at_end_stop_s"] = float(np.sum((st <= 0.0) | (st >= float(
+            ds.attrs.get("compensator_stroke_m", np.inf)))) * (t[1] - t[0]))
     checks = {
         "tension_below_swl": out["tension_tip_max_N"] < lim.safe_working_load_N
         and out["tension_vehicle_max_N"] < lim.safe_working_load_N,
@@ -601,7 +653,8 @@ def chain_summary(ds, lim: Limits, settle_s: float) -> dict:  # noqa: ANN001
         "excursion_within_limit": out["excursion_max_m"] < lim.excursion_m,
         "camera_within_limit": out["camera_error_max_deg"] < lim.camera_error_deg,
     }
-    out["checks"] = {k_: bool(v) for k_, v in checks.items()}
+    for k_, v in checks.items():  # flat 1/0 values: the sweep combines numbers
+        out[f"check_{k_}"] = int(bool(v))
     out["operable"] = int(all(checks.values()))
     return out
 
@@ -649,7 +702,8 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                "input_saturation_s": {k: float(v) for k, v in r.saturation_s.items()}}
     if r.t[-1] > s.settle_s + s.output_dt_s:
         summary.update(chain_summary(ds, cfg.limits, s.settle_s))
-    return RunResult(ds, summary, plot(ds), complete=r.complete)
+    # figures are drawn by the scenario layer from plot(dataset) when wanted (not in sweeps)
+    return RunResult(ds, summary, complete=r.complete)
 
 
 def plot(dataset) -> dict:  # noqa: ANN001
