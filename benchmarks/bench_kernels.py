@@ -1,17 +1,17 @@
-"""Benchmark: compiled block kernels vs their numpy references and rov_system's fast copy.
+"""Benchmark: compiled block kernels vs their numpy references.
 
 Per-call medians (CPU time of the calling process, one sample per call, arguments
 prepared outside the timed loop) of, for each block of paper 000's case 2 (hull with 3
 thrusters, 3-joint platform, winch): the numpy reference (the public functions of
-``actuators``, ``vehicles.rov``, ``dynamics``, ``systems.rmp``, ``rov_system.evaluate``),
-the hand-inlined Python equivalents of ``rov_system._FastSystem`` (called read-only), and
+``actuators``, ``vehicles.rov``, ``dynamics``, ``systems.rmp``, ``rov_system.evaluate``) and
 the numba kernels (``actuators.kernels``, ``vehicles.kernels``, ``dynamics.kernels``,
 ``vehicles.coupled_kernels``) called from Python. Then whole runs of case 2 (hull +
 platform + winch + 100 m / 20-segment tether, 10 ms macro step): the reference multirate
-path, rov_system's default fast path, and the compiled loop
-(``vehicles.coupled_kernels.simulate_multirate``), as real-time factors (simulated /
-CPU seconds) and their agreement. With ``--compile``: cold compilation and cached load of
-all kernels, each in a fresh interpreter with an empty / the same ``NUMBA_CACHE_DIR``.
+path, the run loop with the compiled plant (``rov_system.simulate``, the default), and the
+compiled loop alone (``vehicles.coupled_kernels.simulate_multirate``), as real-time
+factors (simulated / CPU seconds) and their agreement. With ``--compile``: cold
+compilation and cached load of all kernels, each in a fresh interpreter with an empty /
+the same ``NUMBA_CACHE_DIR``.
 
 Usage: python benchmarks/bench_kernels.py [--duration 20] [--number 2000] [--compile]
 """
@@ -112,40 +112,32 @@ def main():
     F, Mend, T0 = np.array([3.0, -1.0, 12.0]), np.diag([0.4, 0.4, 0.3]), 12.5
     TF = (F, Mend, T0)
     V = np.array([5.0, -1.0, 0.5])
-    fs = rs._FastSystem(s)
     pk = ck.pack_rov_system(s)
     hm = s.hull
     hp, hc, tp = vk.pack_hull(hm)
     rows = []
 
-    def add(name, ref, fast, kern):
-        tr, tf, tk = (per_call(f, a.number) if f is not None else np.nan
-                      for f in (ref, fast, kern))
-        rows.append((name, tr, tf, tk))
+    def add(name, ref, kern):
+        rows.append((name, per_call(ref, a.number), per_call(kern, a.number)))
 
     # DC motor
     mot = s.rmp.drives[0].motor
     mp = ak.pack_motor(mot)
     add("DC motor i_qs (1 motor)",
         lambda: dcm.quasi_static_current(mot, 7.0, 300.0),
-        lambda: rs._qs_current(mot.R, mot.K_limit, mot.I_max, mot.V_supply, 7.0, mot.k * 300),
         lambda: ak.qs_current(mp, 7.0, 300.0))
     # winch
     wcmd = rs._winch_cmd(s)
-    fw = rs._FastWinch(s.winch, wcmd)
     xw = np.array([0.1, 99.0, 0.05])
     ow = np.empty(3)
-    add("winch rhs", lambda: winch_rhs(s.winch, xw, wcmd, T0), lambda: fw.rhs(xw, T0),
+    add("winch rhs", lambda: winch_rhs(s.winch, xw, wcmd, T0),
         lambda: ak.winch_rhs(pk.wp, xw, T0, ow))
     # hull terms (thrusters, restoring, damping, Coriolis, tether point load)
     rT = s.hull.rov.tether_point
     inp = rv.RovInputs(u=u, load_points=rT[None, :], load_forces_ned=F[None, :])
-    R9 = rs.fr.quat_to_matrix(x[L.quat]).ravel().tolist()
-    nu_l = x[L.nu].tolist()
     f6, md, parts, thr = np.empty(6), np.empty(3), np.empty((5, 6)), np.empty((3, 7))
     pts, frc, z6 = rT[None, :].copy(), F[None, :].copy(), np.zeros(6)
     add("hull terms (3 thrusters)", lambda: rv.hull_terms(hm, t, xm[:16], inp),
-        lambda: fs.hull(t, xm, u, R9, nu_l, F),
         lambda: vk.hull_terms(hp, hc, tp, xm, u, z6, pts, frc, f6, md, parts, thr))
     # vehicle alone
     z3 = np.zeros((0, 3))
@@ -154,7 +146,7 @@ def main():
     xv = xm[:16].copy()
     dxv = np.empty(16)
     inpv = rv.RovInputs(u=u)
-    add("vehicle rhs (rov.rhs)", lambda: rv.rhs(hv, t, xv, inpv), None,
+    add("vehicle rhs (rov.rhs)", lambda: rv.rhs(hv, t, xv, inpv),
         lambda: vk.vehicle_rhs(hpv, hcv, tpv, xv, u, z6, z3, z3, dxv, f6, parts, thr))
     # platform: M_fb and h_fb
     chain = s.rmp.chain
@@ -168,16 +160,16 @@ def main():
         lambda: (floating_mass_matrix(chain, q, IB),
                  floating_bias(chain, q, qd, nu, Z66, gravity=g, base_rotation=R,
                                gravity_on_base=False)),
-        lambda: fs.platform(R, R9[6:], nu, q, qd, None),
         lambda: dk.floating_terms(pk.chain, q, qd, nu, IB, Z66, R, g, M9, h9))
     qdd, nud = np.array([0.1, -0.2, 0.3]), rng.normal(size=6)
     tau3, w6 = np.empty(3), np.empty(6)
     add("RNEA (tau + base wrench)",
         lambda: rnea(chain, q, qd, qdd, base_twist=nu, base_accel=nud, gravity=g,
-                     base_rotation=R), None,
+                     base_rotation=R),
         lambda: dk.rnea(pk.chain, q, qd, qdd, nu, nud, R, g, tau3, w6))
     # stick-slip solve (joint 3 in its stick band)
-    M, h = fs.platform(R, R9[6:], nu, q, qd, None)
+    dk.floating_terms(pk.chain, q, qd, nu, IB, Z66, R, g, M9, h9)
+    M = M9.copy()
     f9 = rng.normal(size=9) * 10.0
     v9 = np.concatenate([nu, qd])
     fz = tuple(d.friction for d in s.rmp.drives)
@@ -187,30 +179,24 @@ def main():
     a9, tf3, st3, lam0 = np.empty(9), np.empty(3), np.empty(3, bool), np.empty(0)
     add("stick-slip solve (9 + 1)",
         lambda: stick_slip_accelerations(M, f9, v9, jidx, fz, ()),
-        lambda: fs.solve(M, f9, qd.tolist()),
         lambda: dk.stick_slip_solve(M, f9, v9, jidx, fzp, locked, np.zeros(0), True, a9, tf3,
                                     st3, lam0))
     # the coupled right-hand side (one RK4 stage, held voltage)
     dx, aux = np.empty(nm), np.empty(30)
     add("coupled rhs (evaluate)", lambda: rs.evaluate(s, t, x, cmd, voltage=V, tether_force=TF),
-        lambda: fs.mech(t, xm, cmd, V, TF),
         lambda: ck.coupled_rhs(*pk.rhs_args, xm, u, qref, V, False, F, Mend, T0, True, dx,
                                aux))
     Vc = V.copy()
     add("coupled rhs + controller",
         lambda: rs.evaluate(s, t, x, cmd, tether_force=TF),
-        lambda: fs.mech(t, xm, cmd, None, TF),
         lambda: ck.coupled_rhs(*pk.rhs_args, xm, u, qref, Vc, True, F, Mend, T0, True, dx,
                                aux))
 
     print(f"\nper-call CPU medians [us], {a.number} calls x 7 repeats (kernels called from "
           "Python: ~0.3-1 us of it is numba's dispatch)")
-    print(f"{'block':28s} {'reference':>10s} {'_FastSystem':>12s} {'kernel':>9s} "
-          f"{'ref/kernel':>11s} {'fast/kernel':>12s}")
-    for name, tr, tf, tk in rows:
-        fcol = f"{tf * 1e6:12.2f}" if np.isfinite(tf) else f"{'-':>12s}"
-        rf = f"{tf / tk:12.1f}" if np.isfinite(tf) else f"{'-':>12s}"
-        print(f"{name:28s} {tr * 1e6:10.2f} {fcol} {tk * 1e6:9.2f} {tr / tk:11.1f} {rf}")
+    print(f"{'block':28s} {'reference':>10s} {'kernel':>9s} {'ref/kernel':>11s}")
+    for name, tr, tk in rows:
+        print(f"{name:28s} {tr * 1e6:10.2f} {tk * 1e6:9.2f} {tr / tk:11.1f}")
 
     # whole runs
     D = a.duration
@@ -242,24 +228,25 @@ def main():
     row("case 2, 10 ms, rov_system reference", Dr, cpu)
     cpu, fast = timed(lambda: rs.simulate(s, x0, cmd, D, dt_out=0.03, macro_step=0.01,
                                           implementation="fast", **kw))
-    row("case 2, 10 ms, rov_system fast (default)", D, cpu)
+    row("case 2, 10 ms, run loop + compiled plant (default)", D, cpu)
     cpu, (tc, Xc, _, _) = compiled(s, x0, 0.01, False)
     row("case 2, 10 ms, compiled loop (coupled_kernels)", D, cpu)
     dm = np.max(np.abs(Xc[:, :nm] - fast.x[:, :nm]))
     dt_ = np.max(np.abs(Xc[:, nm:] - fast.x[:, nm:]))
-    print(f"    max |compiled - fast| over the run: mech state {dm:.2e}, tether {dt_:.2e}")
+    print(f"    max |compiled loop - run loop| over the run: mech state {dm:.2e}, "
+          f"tether {dt_:.2e}")
     cpu, fast15 = timed(lambda: rs.simulate(s, x0, cmd, D, dt_out=0.045, macro_step=0.015,
                                             implementation="fast", winch_subcycle=True, **kw))
-    row("case 2, 15 ms, winch sub-cycled, rov_system fast", D, cpu)
+    row("case 2, 15 ms, winch sub-cycled, run loop + compiled plant", D, cpu)
     cpu, (_, X15, _, _) = compiled(s, x0, 0.015, True)
     row("case 2, 15 ms, winch sub-cycled, compiled loop", D, cpu)
     d15 = np.max(np.abs(X15[:, :nm] - fast15.x[:, :nm]))
-    print(f"    max |compiled - fast| over the run: mech state {d15:.2e}")
+    print(f"    max |compiled loop - run loop| over the run: mech state {d15:.2e}")
     s1 = rs.paper000_system(lock_roll_trim=True)
     x1 = rs.initial_state(s1, position=[0.0, 0.0, 50.0])
     cpu, _ = timed(lambda: rs.simulate(s1, x1, cmd, D, dt_out=0.03, macro_step=0.01,
                                        implementation="fast", **kw))
-    row("case 1 (locks, no tether), 10 ms, rov_system fast", D, cpu)
+    row("case 1 (locks, no tether), 10 ms, run loop + compiled plant", D, cpu)
     cpu, _ = compiled(s1, x1, 0.01, False)
     row("case 1 (locks, no tether), 10 ms, compiled loop", D, cpu)
     if a.compile:

@@ -3,7 +3,8 @@
 The fixtures (``fixtures/<scenario>.nc``, written by ``make_fixtures.py``) hold decimated
 outputs and the numeric summary of each file in ``scenarios/`` as computed before the
 run-loop refactor. Cheap scenarios rerun whole and must agree to 1e-9 relative (variables
-relative to their largest magnitude; summary values relative to themselves). The expensive
+relative to their largest magnitude; summary values relative to themselves, with an
+absolute floor of 1e-12 for values that are rounding noise around zero). The expensive
 ones rerun over a shortened duration and must reproduce the fixture's prefix (the runs are
 causal: fixed steps exactly, adaptive steps until the last one before the shortened end).
 Intentional changes regenerate the fixture and are named in the commit that does it.
@@ -25,6 +26,8 @@ sys.path.insert(0, str(HERE))
 import make_fixtures as mf  # noqa: E402
 
 RTOL = 1e-9
+#: absolute floor of the summary comparison (e.g. a roll of 1e-15 deg that should be 0)
+SUMMARY_ATOL = 1e-12
 
 #: scenario -> (dotted duration field, shortened duration [s], time margin before it [s])
 SHORTENED = {
@@ -98,6 +101,7 @@ def test_scenario_reproduces_its_fixture(name):
         diffs = []
         for k, v in ref_summ.items():
             assert k in summ, f"{name}: summary value {k!r} is no longer reported"
-            if abs(summ[k] - v) > RTOL * max(abs(v), 1e-12):
+            # relative, with an absolute floor for values that are rounding noise around 0
+            if abs(summ[k] - v) > RTOL * abs(v) + SUMMARY_ATOL:
                 diffs.append(f"{k}: {summ[k]!r} vs {v!r}")
         assert not diffs, f"{name}: summary differs: {diffs}"

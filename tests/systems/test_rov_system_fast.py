@@ -1,21 +1,19 @@
-"""The fast multirate path of :mod:`seamanip.systems.rov_system` against the reference code.
+"""The compiled multirate path of the assembled ROV against the reference code.
 
-Differential tests (random inputs, relative tolerance 1e-12 unless stated): each private
-fast piece equals the original function it replaces (``quasi_static_current`` and
-``hull_terms`` through ``evaluate``, ``winch_rhs``, tether ``rhs`` and
-``end_loads``, CRBA and RNEA through ``_dynamics_terms``); then whole case-2 runs:
-fast (with compiled tether sub-cycle, and with the numpy one) equals reference to
-rounding (1e-9), and both agree with a tight run (same method, 2.5 ms macro step) within
-the fixed-step error measured for 10 ms (tolerances below).
+``RovPlant(implementation="fast")`` steps through :mod:`seamanip.vehicles.coupled_kernels`
+(the block kernels composed; each kernel has its own differential tests against its
+reference function, e.g. ``tests/vehicles/test_coupled_kernels.py``); here whole runs:
+case 2 compiled equals reference to rounding (1e-9) and both agree with a tight run (same
+method, 2.5 ms macro step) within the fixed-step error measured for 10 ms; stretches of
+macro steps per compiled call equal single steps; the platform driven by held voltages
+from a controller in the loop (no servo) equals the reference; a tether blow-up inside
+a stretch is reported by the run loop, naming the tether.
 """
 
 import numpy as np
 import pytest
 
-from seamanip.actuators import dc_motor as dcm
-from seamanip.actuators.winch import Winch, WinchCommand, winch_rhs
 from seamanip.systems import rov_system as rs
-from seamanip.tether import lumped_mass as tl
 
 
 def _rel(a, b):
@@ -28,123 +26,6 @@ def case2():
     s = rs.paper000_system(tether=True, lock_roll_trim=False, tether_segments=20, winch=True)
     x0 = rs.initial_state(s, position=[40.0, 0.0, 60.0], qd=[np.pi / 12, 0.0, 0.0])
     return s, rs.paper000_commands(), x0
-
-
-def test_quasi_static_current_equals_h5():
-    rng = np.random.default_rng(1)
-    m = rs.paper000_system().rmp.drives[0].motor
-    for _ in range(2000):  # all branches: free, current limit, bridge saturation
-        v = rng.uniform(-2, 2) * m.V_supply
-        w = rng.uniform(-3, 3) * m.omega_no_load_ideal
-        ref = float(dcm.quasi_static_current(m, v, w))
-        got = rs._qs_current(m.R, m.K_limit, m.I_max, m.V_supply, v, m.k * w)
-        assert abs(got - ref) <= 1e-12 * max(abs(ref), 1.0)
-
-
-@pytest.mark.parametrize("mode,value", [("length", 100.0), ("speed", 0.3),
-                                        ("voltage", -0.4), ("tension", 15.0)])
-def test_winch_equals_h6(mode, value):
-    rng = np.random.default_rng(2)
-    w, cmd = Winch(), WinchCommand(mode, value)
-    fw = rs._FastWinch(w, cmd)
-    for _ in range(200):
-        x = np.array([rng.normal(), 100.0 + rng.normal(), rng.normal()])
-        T = abs(rng.normal(12.0, 8.0))
-        assert _rel(fw.rhs(x, T), winch_rhs(w, x, cmd, T)) < 1e-12
-
-
-def test_tether_rhs_and_end_loads_equal_h6(case2):
-    s, _, x0 = case2
-    rng = np.random.default_rng(3)
-    tm = s.tether
-    ft = rs._FastTether(tm, s.tether_top)
-    y0 = x0[s.layout.tether]
-    for k in range(30):
-        # big perturbations give slack and taut segments
-        y = y0 + rng.normal(size=y0.size) * (0.02 if k % 2 else 1.0)
-        pb = np.array([40.0, 0.0, 60.0]) + rng.normal(size=3)
-        vb, cur = rng.normal(size=3), rng.normal(size=3) * 0.3
-        L, Ld = 100.0 + rng.normal(), rng.normal() * 0.2
-        inp = tl.TetherInputs(s.tether_top, bottom_pos=pb, bottom_vel=vb, current=cur,
-                              length=L, length_rate=Ld)
-        assert _rel(ft.rhs(y, pb, vb, cur, L, Ld), tl.rhs(tm, y, inp)) < 1e-12
-        F, T0, Mend = ft.ends(y, pb, vb, cur, L, Ld, mass=True)
-        el = tl.end_loads(tm, y, inp)
-        assert _rel(F, el.bottom_force) < 1e-12
-        assert abs(T0 - el.top_tension) <= 1e-12 * max(el.top_tension, 1.0)
-        assert _rel(Mend, el.bottom_mass) < 1e-12
-
-
-@pytest.mark.parametrize("locked", [False, True])
-def test_mass_matrix_and_bias_equal_h1(locked):
-    s = rs.paper000_system(lock_roll_trim=locked)
-    fs = rs._FastSystem(s)
-    rng = np.random.default_rng(4)
-    for _ in range(20):
-        R = rs.fr.rpy_to_matrix(rng.uniform(-0.6, 0.6, 3))
-        nu, q, qd = rng.normal(size=6) * 0.5, rng.uniform(-1, 1, 3), rng.normal(size=3)
-        M_end = np.diag(rng.uniform(0.1, 1.0, 3))
-        for Me in (None, M_end):
-            M, h = fs.platform(R, R[2].tolist(), nu, q, qd, Me)
-            M0, h0 = rs._dynamics_terms(s, s.hull.rov.M, R, nu, q, qd, Me)
-            assert _rel(M, M0) < 1e-12 and _rel(h, h0) < 1e-12
-
-
-@pytest.mark.parametrize("locked,friction", [(False, True), (True, True), (True, False),
-                                             (False, False)])
-def test_right_hand_side_equals_evaluate(case2, locked, friction):
-    """Random states, joints slipping, stuck and breaking away; with and without voltage."""
-    if not friction:  # no tether: the other solve branches (plain and locked, no friction)
-        s = rs.paper000_system(lock_roll_trim=locked, friction=False)
-        cmd = rs.paper000_commands()
-        x0 = rs.initial_state(s, position=[0.0, 0.0, 50.0])
-    elif locked:
-        s = rs.paper000_system(lock_roll_trim=True)
-        cmd = rs.paper000_commands()
-        x0 = rs.initial_state(s, position=[0.0, 0.0, 50.0])
-    else:
-        s, cmd, x0 = case2
-    L = s.layout
-    fs = rs._FastSystem(s)
-    rng = np.random.default_rng(5)
-    n_stuck = 0
-    for k in range(40):
-        x = x0.copy()
-        x[L.quat] = rs.fr.rpy_to_quat(rng.uniform(-0.5, 0.5, 3) * (not locked))
-        x[L.nu] = rng.normal(size=6) * 0.3
-        if locked:
-            x[L.nu][[3, 4]] = 0.0
-        x[L.thr] = rng.normal(size=3) * 100.0
-        x[L.q] = rng.uniform(-0.5, 0.5, 3)
-        qd = rng.normal(size=3) * 0.3
-        qd[rng.random(3) < 0.4] = rng.uniform(-1e-4, 1e-4)  # inside the stick band
-        x[L.qd] = qd
-        x[L.ie] = rng.normal(size=3) * 1e-3
-        TF = None
-        if s.tether is not None:
-            x[L.winch] = [rng.normal() * 0.1, 100.0 + rng.normal(), rng.normal() * 0.1]
-            TF = (rng.normal(size=3) * 20.0, np.diag(rng.uniform(0.1, 1, 3)),
-                  abs(rng.normal(12.0, 3.0)))
-        t = rng.uniform(0, 60)
-        if k % 3 == 2:  # near the commanded state: the controller holds joints 2, 3 stuck
-            x[L.q] = [cmd.q_ref(t)[0][0], 0.0, 0.0]
-            x[L.nu] *= 0.01
-            x[L.ie] = 0.0
-        V = rng.normal(size=3) * (30.0, 3.0, 0.05)[k % 3]  # saturating ... sticking
-        ev = rs.evaluate(s, t, x, cmd, voltage=V, tether_force=TF)
-        n_stuck += int(ev.stuck.sum())
-        dx, _, _ = fs.mech(t, x[:L.mech.stop], cmd, V, TF)
-        ref = ev.dx[:L.mech.stop]
-        assert _rel(dx, ref) < 1e-12
-        ev = rs.evaluate(s, t, x, cmd, tether_force=TF)  # controller inside
-        n_stuck += int(ev.stuck.sum())
-        dx, V2, ie_rate = fs.mech(t, x[:L.mech.stop], cmd, None, TF)
-        assert _rel(V2, ev.voltage) < 1e-12
-        assert np.array_equal(ie_rate, ev.dx[L.ie])
-        ref = ev.dx[:L.mech.stop].copy()
-        ref[L.ie] = 0.0
-        assert _rel(dx, ref) < 1e-12
-    assert n_stuck > 5 or not friction  # the stick branch was exercised
 
 
 def test_case2_fast_equals_reference_and_tight_run(case2):
@@ -164,13 +45,6 @@ def test_case2_fast_equals_reference_and_tight_run(case2):
     assert np.max(np.abs(fast.x[:, :L.tether.start] - ref.x[:, :L.tether.start])) < 1e-9
     assert _rel(fast.x[:, L.tether], ref.x[:, L.tether]) < 1e-9
     rpy = rs.fr.quat_to_rpy
-    # the numpy sub-cycle (used when numba is missing) gives the same
-    from seamanip.sim.loop import simulate
-    from seamanip.systems.rov_plant import RovPlant
-
-    plant = RovPlant(s, cmd.q_ref, cmd.u_pmp(0.0), tether_kernel=False, x_ref=x0)
-    nump = simulate(plant, x0, 2.0, dt_out=0.05, method="fixed", step=0.01)
-    assert np.max(np.abs(nump.x[:, :L.tether.start] - ref.x[:, :L.tether.start])) < 1e-9
     assert np.max(np.abs(fast.x[:, L.pos] - tight.x[:, L.pos])) < 2e-4
     assert np.max(np.abs(rpy(fast.x[:, L.quat]) - rpy(tight.x[:, L.quat]))) < 5e-5
     assert np.max(np.abs(fast.x[:, L.q] - tight.x[:, L.q])) < 5e-5
@@ -218,3 +92,73 @@ def test_winch_subcycle_keeps_15_ms_stable(case2):
     with pytest.raises(ValueError, match="winch_subcycle"):
         rs.simulate(s, x0, cmd, 0.3, macro_step=0.01, winch_subcycle=True,
                     implementation="reference", **kw)
+
+
+def test_stretches_equal_single_steps_with_a_controller(case2):
+    """A controller at 20 Hz and output every 0.1 s: stretches of 5 steps per compiled call
+    give the states of stepping one macro step per call (``advance``) to rounding."""
+    from seamanip.sim.loop import simulate
+    from seamanip.systems.rov_plant import RovPlant
+
+    s, cmd, x0 = case2
+
+    from seamanip.control.interface import FunctionController
+
+    def surge(t, y):
+        return {"u": np.array([0.2 + 0.1 * np.sin(t), -0.2, 0.05 * np.cos(2 * t)])}
+
+    plant = RovPlant(s, cmd.q_ref, cmd.u_pmp(0.0), x_ref=x0)
+    a = simulate(plant, x0, 1.0, dt_out=0.1, method="fixed", step=0.01,
+                 controllers=[FunctionController(surge, 20.0, "surge")])
+
+    one = RovPlant(s, cmd.q_ref, cmd.u_pmp(0.0), x_ref=x0)
+    one.advance_span = None  # the loop then calls advance() once per macro step
+    b = simulate(one, x0, 1.0, dt_out=0.1,
+                 method="fixed", step=0.01, controllers=[FunctionController(surge, 20.0, "surge")])
+    assert a.x.shape == b.x.shape == (11, x0.size)
+    assert np.max(np.abs(a.x - b.x)) < 1e-11
+    assert a.info["tether_substeps"] == b.info["tether_substeps"] > 0
+    assert not np.allclose(a.inputs["u"][0], a.inputs["u"][-1])  # the controller acted
+
+
+def test_held_voltages_compiled_equal_reference(case2):
+    """No servo: a controller in the loop writes joint voltages (``V_joint``); the compiled
+    path (held voltages in the kernel) equals the reference path to 1e-9."""
+    from dataclasses import replace
+
+    from seamanip.sim.loop import simulate
+    from seamanip.systems.rov_plant import RovPlant
+
+    s = replace(case2[0], controller=None)
+    x0 = rs.initial_state(s, position=[40.0, 0.0, 60.0])
+
+    from seamanip.control.interface import FunctionController
+
+    def volts(t, y):
+        return {"V_joint": np.array([3.0 * np.sin(2 * t), -1.0, 0.5])}
+
+    runs = [simulate(RovPlant(s, None, [0.2, -0.2, 0.0], implementation=impl, x_ref=x0),
+                     x0, 1.0, dt_out=0.1, method="fixed", step=0.01, controllers=[FunctionController(volts, 50.0, "volts")])
+            for impl in ("fast", "reference")]
+    L = s.layout
+    assert np.max(np.abs(runs[0].x - runs[1].x)) < 1e-9
+    assert np.ptp(runs[0].x[:, L.q][:, 0]) > 1e-3  # the joint moved under the voltages
+
+
+def test_tether_blow_up_in_a_stretch_names_the_tether(case2):
+    """A tether sub-step beyond its RK4 bound (courant 3): the state turns non-finite inside
+    a compiled stretch; the loop stops with the samples before and names the tether."""
+    from dataclasses import replace
+
+    from seamanip.sim.loop import SimulationDivergedError, simulate
+    from seamanip.systems.rov_plant import RovPlant
+
+    s, cmd, x0 = case2
+    tm = s.tether
+    s = replace(s, tether=replace(tm, line=replace(tm.line, EA=tm.line.EA * 100.0)))
+    plant = RovPlant(s, cmd.q_ref, cmd.u_pmp(0.0), x_ref=x0)
+    plant.courant = 3.0  # past the constructor's check, as a bad model would
+    with pytest.raises(SimulationDivergedError, match="tether") as e:
+        simulate(plant, x0, 5.0, dt_out=0.1, method="fixed", step=0.01)
+    part = e.value.partial
+    assert part is not None and part.t.size >= 1 and np.all(np.isfinite(part.x))

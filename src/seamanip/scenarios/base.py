@@ -255,6 +255,10 @@ class RunContext:
         by ``--quiet``).
     checkpoint_interval_s : float
         Minimum wall time between two checkpoint writes.
+    loop_runs : list
+        Timing of each run of the run loop (``{"simulated_s", "wall_s", "cpu_s"}``),
+        appended by the kind's helper ``scenarios.kinds._common.run_loop``; reported as
+        the real-time factor in ``summary.json`` and by ``seamanip run``.
     """
 
     scenario_path: Path | None = None
@@ -264,6 +268,7 @@ class RunContext:
     checkpoint: Callable[[Any], None] = _no_checkpoint
     log: Callable[[str], None] = _no_log
     checkpoint_interval_s: float = 2.0
+    loop_runs: list[dict[str, float]] = field(default_factory=list)
 
 
 @dataclass
@@ -281,9 +286,13 @@ class RunResult:
         ``name -> matplotlib.figure.Figure``; written as ``<name>.png``.
     complete : bool
         False when the run was interrupted and holds only the part computed.
+    loop_runs : list
+        The context's run-loop timings (:attr:`RunContext.loop_runs`), filled in by the
+        scenario layer.
     """
 
     dataset: Any
     summary: dict[str, Any]
     figures: dict[str, Any] = field(default_factory=dict)
     complete: bool = True
+    loop_runs: list[dict[str, float]] = field(default_factory=list)

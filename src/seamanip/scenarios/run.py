@@ -245,6 +245,31 @@ class _Checkpointer:
         return True
 
 
+def loop_timing(runs: list[dict[str, float]]) -> dict[str, float]:
+    """The run-loop time of a scenario and its real-time factor.
+
+    Parameters
+    ----------
+    runs : list of dict
+        :attr:`RunResult.loop_runs`.
+
+    Returns
+    -------
+    dict
+        ``simulated_s`` (summed over the loop's runs), ``wall_s``, ``cpu_s`` and
+        ``real_time_factor`` (simulated over wall time), or ``{}`` without a timed run.
+    """
+    if not runs:
+        return {}
+    sim = sum(r["simulated_s"] for r in runs)
+    wall = sum(r["wall_s"] for r in runs)
+    cpu = sum(r["cpu_s"] for r in runs)
+    out = {"simulated_s": round(sim, 6), "wall_s": round(wall, 4), "cpu_s": round(cpu, 4)}
+    if wall > 0:
+        out["real_time_factor"] = round(sim / wall, 2)
+    return out
+
+
 def execute(
     scenario: Scenario,
     *,
@@ -289,6 +314,7 @@ def execute(
     result = scenario.module.run(scenario.config, ctx)
     if not isinstance(result, RunResult):
         raise TypeError(f"kind {scenario.kind!r}: run() must return a RunResult")
+    result.loop_runs = list(ctx.loop_runs)
     if figures and not result.figures:
         if hasattr(scenario.module, "plot"):
             result.figures = dict(scenario.module.plot(result.dataset) or {})
@@ -533,6 +559,9 @@ def _run_locked(
         "wall_time_s": round(wall, 3),
         "results": result.summary,
     }
+    timing = loop_timing(result.loop_runs)
+    if timing:
+        summary["run_loop"] = timing
     try:
         write_directory(tmp, ds, summary, result.figures, csv)
         replace_directory(tmp, real)

@@ -21,7 +21,9 @@ Every scenario runs through :func:`simulate`. The guarantees live here once:
     (ticks, outputs), with the last step size as the first guess, since the right-hand side
     is discontinuous at the ticks.
   - ``"fixed"``: macro step ``H``: the system's own ``advance(t, x, u, H)`` (sub-cycled
-    parts, see :mod:`seamanip.sim.multirate`) or one classical RK4 step of its ``rhs``.
+    parts, see :mod:`seamanip.sim.multirate`) or one classical RK4 step of its ``rhs``;
+    a system with ``advance_span`` (compiled stretches) is called once per stretch between
+    controller ticks and output samples.
     ``H`` is checked against ``system.max_stable_step()`` before the run: a larger step is
     refused with the bound named (:class:`StepTooLargeError`).
 
@@ -167,6 +169,9 @@ class Run:
         Further counters a system's ``advance`` reports (e.g. tether sub-steps).
     system : object
         The system that ran (its ``layout`` labels ``x``).
+    wall_s, cpu_s : float
+        Wall-clock and process CPU time of the run [s] (the loop, from the start checks to
+        the last sample; not the model's construction).
     """
 
     t: Array
@@ -181,6 +186,19 @@ class Run:
     n_events: int = 0
     info: dict[str, Any] = field(default_factory=dict)
     system: Any = None
+    wall_s: float = 0.0
+    cpu_s: float = 0.0
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated span over wall time (``inf`` for a run too short to time).
+
+        Returns
+        -------
+        float
+        """
+        span = float(self.t[-1] - self.t[0]) if self.t.size else 0.0
+        return span / self.wall_s if self.wall_s > 0 else float("inf")
 
     def state(self, block: str) -> Array:
         """The samples of one named state block.
@@ -582,10 +600,16 @@ def simulate(
     counters = {"n_rhs": 0, "n_steps": 0, "n_events": 0}
     info: dict[str, Any] = {}
 
+    prepare = getattr(system, "prepare", None)
+    if prepare is not None:
+        prepare(method)
+    wall0, cpu0 = _time.perf_counter(), _time.process_time()
+
     def make_run(complete: bool) -> Run:
         return Run(np.array(rec.ts), np.array(rec.xs), _stack(rec.us), _stack(rec.ys),
                    ctl.finish_logs(), dict(ctl.sat_s), complete, counters["n_rhs"],
-                   counters["n_steps"], counters["n_events"], dict(info), system)
+                   counters["n_steps"], counters["n_events"], dict(info), system,
+                   _time.perf_counter() - wall0, _time.process_time() - cpu0)
 
     if method == "fixed":
         if step is None or not (np.isfinite(step) and step > 0):
@@ -632,6 +656,10 @@ def _fixed(system: Any, x: Array, t0: float, t_end: float, H: float, dt_out: flo
     report = per_out * max(1, (n_steps // per_out) // 50)
     held = ctl.held
     has_sensors = bool(ctl.bank.sensors)
+    if getattr(system, "advance_span", None) is not None:
+        _fixed_spans(system, x, t0, t_end, H, per_out, every, n_steps, report, ctl, rec,
+                     counters, info, prog, make_run)
+        return
     for k in range(n_steps + 1):
         t = t0 + k * H
         due = [i for i, e in enumerate(every) if k % e == 0]
@@ -666,6 +694,64 @@ def _fixed(system: Any, x: Array, t0: float, t_end: float, H: float, dt_out: flo
         x = norm(x)
         counters["n_steps"] += 1
         ctl.account(H)
+
+
+def _fixed_spans(system: Any, x: Array, t0: float, t_end: float, H: float, per_out: int,
+                 every: list[int], n_steps: int, report: int, ctl: _Controllers,
+                 rec: _Recorder, counters: dict, info: dict, prog: Callable,
+                 make_run: Callable) -> None:
+    """The fixed mode through ``advance_span``: stretches of macro steps per call.
+
+    The same steps, ticks and samples as the step-by-step loop of :func:`_fixed`: a
+    stretch ends at the next controller tick, the next progress report, the end, or
+    after about one simulated second (so stop requests and checkpoints are polled
+    often); with controllers or sensors also at the next output sample, else the
+    stretch returns its output samples itself.
+    """
+    norm = _normaliser(system)
+    held = ctl.held
+    has_sensors = bool(ctl.bank.sensors)
+    quiet = not every and not has_sensors  # nothing happens between output samples
+    cap = per_out * max(1, int(round(1.0 / (H * per_out))))
+    span = system.advance_span
+    k = 0
+    while True:
+        t = t0 + k * H
+        due = [i for i, e in enumerate(every) if k % e == 0]
+        is_out = k % per_out == 0
+        if due or (has_sensors and is_out):
+            if has_sensors:
+                ctl.record(t, system.outputs(t, x, held))
+            if due:
+                ctl.tick(t, due)
+        if is_out:
+            rec.sample(t, x, held, ctl, make_run)
+        if k == n_steps:
+            break
+        if k and k % report == 0:
+            prog((t - t0) / (t_end - t0), f"t = {t:.1f} s")
+        if rec.poll():
+            return
+        stops = [n_steps, (k // report + 1) * report, k + cap]
+        stops += [(k // e + 1) * e for e in every]
+        if not quiet:
+            stops.append((k // per_out + 1) * per_out)
+        m = min(stops) - k
+        po = per_out if quiet else m
+        X = span(t, x, held, H, m, po)
+        got = getattr(system, "last_advance_info", None)
+        if got:
+            for key, v in got.items():
+                info[key] = info.get(key, 0) + v
+        counters["n_rhs"] += 4 * m
+        counters["n_steps"] += m
+        ctl.account(m * H)
+        for i in range(X.shape[0] - 1):  # samples inside the stretch (quiet only)
+            rec.sample(t + (i + 1) * po * H, norm(X[i]), held, ctl, make_run)
+        x = norm(X[-1])
+        k += m
+        if not np.all(np.isfinite(x)) and k % per_out:
+            rec.sample(t0 + k * H, x, held, ctl, make_run)  # a blow-up between samples
 
 
 def _adaptive(system: Any, x: Array, t0: float, t_end: float, dt_out: float,

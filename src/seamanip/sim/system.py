@@ -20,6 +20,12 @@ Optional, found by ``getattr``:
   with the inputs held (systems that sub-cycle a stiff part, e.g. a tether or a winch drum,
   through :func:`seamanip.sim.multirate.exchange_step`); without it the loop takes one
   classical RK4 step of ``rhs``;
+* ``advance_span(t, x, u, H, n, per_out) -> X``: ``n`` such macro steps in one call (a
+  compiled stretch), returning the states every ``per_out`` steps; the fixed mode then
+  calls it between controller ticks and output samples instead of ``advance`` per step;
+* ``prepare(method)``: one-off set-up for the loop's mode (``"fixed"`` or ``"adaptive"``)
+  before the loop starts its clock (loading or compiling kernels, the step bound), so a
+  run's real-time factor times the stepping only;
 * ``normalise(x) -> x``: after every step (unit quaternions);
 * ``events() -> list`` and ``on_event(t, x, i) -> x``: terminal events of the adaptive
   integrator (scipy's ``event(t, x)`` functions with ``direction``), located and restarted

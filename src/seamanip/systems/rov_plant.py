@@ -13,9 +13,12 @@ the hull + platform + thrusters + tether + winch model (paper 000's Fig. 2):
   adaptive mode, with the friction stick-band entries as events;
 * ``advance(t, x, u, H)``: one macro step of the multirate scheme (hull, platform, thrusters
   and winch by RK4 at ``H``; the tether sub-cycled with the impulse exchange of
-  :mod:`seamanip.sim.multirate`), through the compiled tether kernel and the overhead-free
-  right-hand side when the system is covered (``implementation="fast"``), else through
-  the reference functions; both are the same scheme, tested equal to rounding;
+  :mod:`seamanip.sim.multirate`) through the reference functions
+  (``implementation="reference"``), or through the compiled block kernels
+  (``implementation="fast"``, :mod:`seamanip.vehicles.coupled_kernels`), which also give
+  ``advance_span(t, x, u, H, n)``: ``n`` macro steps with the inputs held in one compiled
+  call, which the run loop uses between controller ticks and output samples; both
+  implementations are the same scheme, tested equal to 1e-9;
 * ``max_stable_step()``: RK4's real-axis bound ``2.785 / |lambda|_max`` of the non-sub-cycled
   part, from a finite-difference Jacobian of its right-hand side at the reference state
   (voltages held, tether loads held), with :meth:`RovPlant.stability_limit` naming the block
@@ -110,10 +113,12 @@ class RovPlant(StepBound):
     u0 : array_like, optional
         Thruster signals held until a controller writes ``u`` (default 0).
     implementation : {"fast", "reference"}
-        Multirate right-hand side and tether sub-cycle: ``"fast"`` (overhead-free right-hand
-        side and compiled tether kernel where the system is covered, else the reference) or
-        ``"reference"`` (:func:`~seamanip.systems.rov_system.evaluate` and the tether's
-        numpy functions).
+        Fixed-step mode: ``"fast"`` runs the macro steps through the compiled kernels of
+        the blocks (:func:`seamanip.vehicles.coupled_kernels.run_multirate`, whole
+        stretches per call, :meth:`advance_span`); ``"reference"`` through
+        :func:`~seamanip.systems.rov_system.evaluate` and the tether's numpy functions,
+        one macro step per call. Both are the same scheme (tested equal to 1e-9). The
+        adaptive mode (:meth:`rhs`) always uses the reference functions.
     winch_subcycle : bool
         Integrate the winch with the tether in its sub-cycle (fast implementation) rather
         than in the macro step; removes the winch drum mode from the macro-step bound.
@@ -122,16 +127,12 @@ class RovPlant(StepBound):
     x_ref : array_like, optional
         Reference state of :meth:`max_stable_step` (default: the system's initial state
         at the origin).
-    tether_kernel : bool
-        Fast implementation: sub-cycle the tether through its compiled kernel
-        (:mod:`seamanip.tether.kernels`) when numba is present; False runs the numpy
-        sub-cycle (the fallback without numba; same scheme).
     """
 
     def __init__(self, system: rs.ROVSystem, q_ref: Callable | None = None,
                  u0: ArrayLike | None = None, *, implementation: str = "fast",
                  winch_subcycle: bool = False, tether_courant: float = 1.0,
-                 x_ref: ArrayLike | None = None, tether_kernel: bool = True) -> None:
+                 x_ref: ArrayLike | None = None) -> None:
         if implementation not in ("fast", "reference"):
             raise ValueError(f"RovPlant: implementation = {implementation!r}; allowed 'fast' "
                              "or 'reference'")
@@ -155,29 +156,47 @@ class RovPlant(StepBound):
                              "platform joint motor voltages"))
         self.inputs = tuple(ins)
         self.implementation = implementation
-        self.fast = implementation == "fast" and rs._fast_supported(system)
+        self.fast = implementation == "fast"
         if winch_subcycle and not (self.fast and system.winch is not None):
-            raise ValueError("RovPlant: winch_subcycle needs implementation 'fast', a system "
-                             "the fast path covers and a winch")
+            raise ValueError("RovPlant: winch_subcycle needs implementation 'fast' and a "
+                             "winch")
         self.winch_subcycle = winch_subcycle
+        if not 0.0 < tether_courant <= 1.0:
+            raise ValueError(f"RovPlant: tether_courant = {tether_courant!r}; allowed "
+                             "0 < tether_courant <= 1")
         self.courant = float(tether_courant)
         self._x_ref = None if x_ref is None else np.asarray(x_ref, float)
         self._bound: tuple[float, str] | None = None
         self.last_advance_info: dict[str, int] = {}
-        self._fs = rs._FastSystem(system) if self.fast else None
-        tm = system.tether
-        self._ft = rs._FastTether(tm, system.tether_top) if (self.fast and tm is not None) \
-            else None
-        self._kern = None
-        if self.fast and tm is not None and tether_kernel:
-            try:
-                from seamanip.tether import kernels as kern
+        self._ck: Any = None
+        if self.fast:
+            from seamanip.vehicles import coupled_kernels as ck
 
-                self._kern = kern
-            except ImportError:  # numba missing: the numpy sub-cycle
-                self._kern = None
+            self._ck = ck
+            self._pk = ck.pack_rov_system(system)
+            self._q_ref_vectorised = self.has_reference and _broadcasts(self.q_ref,
+                                                                         system.rmp.n)
+        # the run loop steps the reference path one macro step at a time
+        self.advance_span = self._advance_span if self.fast else None
 
     # ------------------------------------------------------------------ protocol
+    def prepare(self, method: str) -> None:
+        """Before a timed run: load (or compile, saying so) the kernels; the step bound.
+
+        Parameters
+        ----------
+        method : str
+            The run loop's mode; the fixed mode uses the compiled kernels.
+
+        Returns
+        -------
+        None
+        """
+        if method == "fixed":
+            if self.fast:
+                self._ck.ensure_loaded(self._pk, self.layout.size)
+            self._stability()
+
     def _commands(self, u: Mapping[str, Array]) -> rs.Commands:
         uu = u["u"]
         return rs.Commands(self.q_ref, lambda t: uu)
@@ -334,8 +353,100 @@ class RovPlant(StepBound):
             State at ``t + H`` (quaternion not yet normalised).
         """
         if self.fast:
-            return self._advance_fast(t, x, u, H)
+            return self._advance_span(t, x, u, H, 1)[0]
         return self._advance_reference(t, x, u, H)
+
+    def _advance_span(self, t: float, x: Array, u: Mapping[str, Array], H: float,
+                      n_steps: int, per_out: int | None = None) -> Array:
+        """``n_steps`` macro steps with the inputs held, in one compiled call.
+
+        The scheme of :meth:`advance` through
+        :func:`seamanip.vehicles.coupled_kernels.run_multirate` (the block kernels composed:
+        hull, thrusters, platform CRBA + bias with the stick-slip solve, joint drives and
+        servo, winch, the tether's compiled sub-cycle): ``plant.advance_span``, which is
+        None for ``implementation="reference"``.
+
+        Parameters
+        ----------
+        t : float
+            Time of the first step [s].
+        x : ndarray
+            State at ``t``.
+        u : mapping
+            Inputs held over the stretch.
+        H : float
+            Macro step [s].
+        n_steps : int
+            Macro steps (>= 1).
+        per_out : int, optional
+            Return the state every ``per_out`` steps (default: only the last); must divide
+            ``n_steps``.
+
+        Returns
+        -------
+        ndarray (n_steps // per_out, size)
+            States after steps ``per_out, 2 per_out, ..., n_steps`` (quaternion
+            normalised). If the tether's state became non-finite (a step above its
+            stability limit), the rows from the failing step on carry the last finite
+            state with the tether block set to NaN, for the run loop's blow-up check to
+            report.
+
+        Raises
+        ------
+        ValueError
+            A thruster signal outside [-1, 1] or not finite.
+        RuntimeError
+            A singular coupled mass matrix.
+        """
+        ck, pk, s = self._ck, self._pk, self.model
+        per_out = n_steps if per_out is None else int(per_out)
+        n_rows = n_steps // per_out
+        m = 2 * n_steps + 1
+        U = np.empty((m, pk.tp.shape[0]))
+        U[:] = u["u"]
+        QR = self._sample_q_ref(t, n_steps, H)
+        n = s.rmp.n
+        V_in = (np.array(u["V_joint"], dtype=float) if self.voltage_mode
+                else np.zeros(n))
+        X = np.empty((n_rows, x.size))
+        st, done, _, n_teth = ck.run_multirate(
+            *pk.loop_args, np.array(x, dtype=float), int(n_steps), float(H), per_out,
+            self.courant, self.winch_subcycle, U, QR, X, V_in, self.voltage_mode)
+        self.last_advance_info = {"tether_substeps": int(n_teth)}
+        if st == 0:
+            return X
+        t_fail = t + done * H
+        if st < 100:
+            th = s.hull.rov.thrusters[st - 1]
+            raise ValueError(f"RovPlant: thruster '{th.name}' signal u = "
+                             f"{U[2 * done, st - 1]!r} at t = {t_fail:.6g} s; allowed: "
+                             "finite, -1 <= u <= 1")
+        if st == 200:  # the tether diverged: hand the run loop a non-finite tether block
+            k = done // per_out
+            last = X[k - 1].copy() if k else np.array(x, dtype=float)
+            last[self.L.tether] = np.nan
+            X[k:] = last
+            return X
+        raise RuntimeError(f"RovPlant: singular coupled mass matrix at t = {t_fail:.6g} s "
+                           f"(kernel status {st})")
+
+    def _sample_q_ref(self, t: float, n_steps: int, H: float) -> Array:
+        """Joint references at the half-steps ``t + j H / 2`` (as the kernel reads them)."""
+        m = 2 * n_steps + 1
+        n = self.model.rmp.n
+        QR = np.zeros((m, 3, n))
+        if not self.has_reference:
+            return QR
+        idx = np.arange(m)
+        T = t + (idx // 2) * H
+        T = np.where(idx % 2 == 1, T + H / 2, T)
+        if self._q_ref_vectorised:
+            for r, v in enumerate(self.q_ref(T[:, None])):
+                QR[:, r] = v
+            return QR
+        for j in range(m):
+            QR[j] = self.q_ref(float(T[j]))
+        return QR
 
     def _advance_reference(self, t: float, x: Array, u: Mapping[str, Array], H: float
                            ) -> Array:
@@ -387,126 +498,23 @@ class RovPlant(StepBound):
             x[L.tether] = ports.y
         return x
 
-    def _advance_fast(self, t: float, x: Array, u: Mapping[str, Array], H: float) -> Array:
-        s = self.model
-        L = self.L
-        fs, ft, kern = self._fs, self._ft, self._kern
-        tm = s.tether
-        nm = L.mech.stop
-        commands = self._commands(u)
-        Vh = u["V_joint"] if self.voltage_mode else None
-        xm = x[:nm]
-        TF0 = None
-        cur = np.zeros(3)  # still water (the fast path's condition)
-        top = s.tether_top
-        winch_cycle = self.winch_subcycle
-        if tm is not None:
-            y = x[L.tether]
-            Lw, Lwd = rs._length(s, x)
-            m_sub, h = self._m_sub(H, Lw if s.winch is not None else s.tether_length)
-            Lb = tm.length if Lw is None else Lw
-            R = rs._quat_matrix(x[L.quat])
-            nu = x[L.nu]
-            r_T = s.hull.rov.tether_point
-            w, vb = nu[3:], nu[:3]
-            vp = vb + rs._cross(w, r_T)
-            p_a = x[L.pos] + R @ r_T
-            v_a = R @ vp
-            if kern is not None:
-                el = kern.end_loads_fast(tm, y, tl.TetherInputs(
-                    top, bottom_pos=p_a, bottom_vel=v_a, current=cur, length=Lb,
-                    length_rate=Lwd))
-                TF0 = (el.bottom_force, el.bottom_mass, el.top_tension)
-                M_end = el.bottom_mass
-            else:
-                F0, T0, M_end = ft.ends(y, p_a, v_a, cur, Lb, Lwd, mass=True)
-                TF0 = (F0, M_end, T0)
-        k1, V, ie_rate = fs.mech(t, xm, commands, Vh, TF0)
-        loads = None
-        xw = None
-        if tm is not None:
-            nud = k1[L.nu]
-            a0 = R @ (nud[:3] + rs._cross(nud[3:], r_T) + rs._cross(w, vp))
-            if kern is not None and not winch_cycle:
-                bot = np.array([p_a, v_a, 0.5 * a0])
-                lc = np.array([Lb, Lwd])
-                hr = kern.integrate_rk4_fixed(tm, y, m_sub // 2, h, top=top, bottom=bot,
-                                              length=lc, current=cur)
-                er = kern.integrate_rk4_fixed(tm, hr.y, m_sub - m_sub // 2, h, top=top,
-                                              bottom=bot, length=lc, current=cur,
-                                              s0=(m_sub // 2) * h)
-                loads = mr.SubcycledLoads(er.y, (hr.loads.bottom_force, M_end,
-                                                 hr.loads.top_tension),
-                                          (er.loads.bottom_force, M_end, er.loads.top_tension))
-            else:
-                yy, xw, TF_half, TF_end = _numpy_subcycle(
-                    ft, fs, s, y, x, p_a, v_a, a0, cur, Lb, Lwd, h, m_sub, M_end, winch_cycle)
-                loads = mr.SubcycledLoads(yy, TF_half, TF_end)
-            self.last_advance_info = {"tether_substeps": m_sub}
 
-        def mech(tt: float, xm_: Array, TF: tuple | None) -> Array:
-            return fs.mech(tt, xm_, commands, V, TF)[0]
-
-        xm_new, _ = mr.exchange_step(mech, t, xm, H, k1, loads)
-        if ie_rate is not None:
-            xm_new[L.ie] = xm[L.ie] + H * ie_rate  # the servo's discrete integrator
-        x = x.copy()
-        x[:nm] = xm_new
-        if loads is not None:
-            x[L.tether] = loads.y
-            if winch_cycle:
-                x[L.winch] = xw
-        return x
-
-
-def _numpy_subcycle(ft: Any, fs: Any, s: rs.ROVSystem, y: Array, x: Array, p0: Array,
-                    v0: Array, a0: Array, cur: Array, Lb: float, Lwd: float, h: float,
-                    m_sub: int, M_end: Array, winch_cycle: bool
-                    ) -> tuple[Array, Array | None, tuple, tuple]:
-    """The tether sub-cycle without numba (and with the winch in it, ``winch_cycle``)."""
-    L = s.layout
-    yy = y
-    xw = x[L.winch] if winch_cycle else None
-    Rd = s.winch.drum_radius if winch_cycle else 0.0
-    fw = fs.winch
-    sv = np.arange(2 * m_sub + 1) * (0.5 * h)
-    PB = p0 + sv[:, None] * v0 + (0.5 * sv * sv)[:, None] * a0
-    VB = v0 + sv[:, None] * a0
-    LB = (Lb + Lwd * sv).tolist()
-    TF_half = None
-    for j in range(m_sub):
-        i0, i1, i2 = 2 * j, 2 * j + 1, 2 * j + 2
-        if winch_cycle:  # tether and winch together, RK4
-            w1 = xw
-            c1 = ft.rhs(yy, PB[i0], VB[i0], cur, float(w1[1]), Rd * float(w1[0]))
-            d1 = fw.rhs(w1, ft.top_tension)
-            w2 = xw + 0.5 * h * d1
-            c2 = ft.rhs(yy + 0.5 * h * c1, PB[i1], VB[i1], cur, float(w2[1]),
-                        Rd * float(w2[0]))
-            d2 = fw.rhs(w2, ft.top_tension)
-            w3 = xw + 0.5 * h * d2
-            c3 = ft.rhs(yy + 0.5 * h * c2, PB[i1], VB[i1], cur, float(w3[1]),
-                        Rd * float(w3[0]))
-            d3 = fw.rhs(w3, ft.top_tension)
-            w4 = xw + h * d3
-            c4 = ft.rhs(yy + h * c3, PB[i2], VB[i2], cur, float(w4[1]), Rd * float(w4[0]))
-            d4 = fw.rhs(w4, ft.top_tension)
-            yy = yy + h / 6.0 * (c1 + 2.0 * c2 + 2.0 * c3 + c4)
-            xw = xw + h / 6.0 * (d1 + 2.0 * d2 + 2.0 * d3 + d4)
-            if j + 1 == m_sub // 2:
-                Fh, Th, _ = ft.ends(yy, PB[i2], VB[i2], cur, float(xw[1]), Rd * float(xw[0]))
-                TF_half = (Fh, M_end, Th)
-            continue
-        c1 = ft.rhs(yy, PB[i0], VB[i0], cur, LB[i0], Lwd)
-        c2 = ft.rhs(yy + 0.5 * h * c1, PB[i1], VB[i1], cur, LB[i1], Lwd)
-        c3 = ft.rhs(yy + 0.5 * h * c2, PB[i1], VB[i1], cur, LB[i1], Lwd)
-        c4 = ft.rhs(yy + h * c3, PB[i2], VB[i2], cur, LB[i2], Lwd)
-        yy = yy + h / 6.0 * (c1 + 2.0 * c2 + 2.0 * c3 + c4)
-        if j + 1 == m_sub // 2:
-            Fh, Th, _ = ft.ends(yy, PB[i2], VB[i2], cur, LB[i2], Lwd)
-            TF_half = (Fh, M_end, Th)
-    if winch_cycle:
-        Fe, Te, _ = ft.ends(yy, PB[-1], VB[-1], cur, float(xw[1]), Rd * float(xw[0]))
-    else:
-        Fe, Te, _ = ft.ends(yy, PB[-1], VB[-1], cur, LB[-1], Lwd)
-    return yy, xw, TF_half, (Fe, M_end, Te)
+def _broadcasts(q_ref: Callable, n: int) -> bool:
+    """Whether ``q_ref`` accepts a column of times and equals its scalar calls (1e-13)."""
+    T = np.array([0.0, 0.37, 1.9, 7.3, 41.0])
+    try:
+        with np.errstate(all="ignore"):
+            got = [np.broadcast_to(np.asarray(v, float), (T.size, n))
+                   for v in q_ref(T[:, None])]
+    except Exception:  # a reference written for scalar times only
+        return False
+    if len(got) != 3:
+        return False
+    for j, tj in enumerate(T):
+        ref = np.asarray(q_ref(float(tj)), float)
+        if ref.shape != (3, n):
+            return False
+        for r in range(3):
+            if not np.allclose(got[r][j], ref[r], rtol=1e-13, atol=1e-300):
+                return False
+    return True

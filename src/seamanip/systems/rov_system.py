@@ -80,19 +80,13 @@ Integration
   tension driving the drum and the drum setting the free length and its rate at every
   stage (coupled to fourth order; the hull coupling stays the explicit one above).
 * Implementations of the multirate mode (``simulate(..., implementation=...)``): the
-  default ``"fast"`` runs exactly the scheme above through private, overhead-free
-  equivalents of the right-hand side (:class:`_FastSystem`: hull terms with python
-  floats, single-sample CRBA and RNEA fused in one pass over the joints, the
-  stick-slip KKT solve through LAPACK ``dgesv``, the winch) and the tether sub-cycle
-  through compiled :func:`seamanip.tether.kernels.integrate_rk4_fixed` (numba; the
-  same RK4 stages, attachment-point polynomial and linear free length as above; if numba
-  is missing, :class:`_FastTether`: node forces in numpy for uniform payout without
-  bending, seabed or end body, and only the two end segments for the end loads). Each
-  piece is tested equal to the original to 1e-12
-  (relative) on random inputs and whole case-2 runs equal the reference to rounding
-  (``tests/systems/test_rov_system_fast.py``). Systems outside that scope (dynamic
-  electrics, a current, other tether options) run the ``"reference"`` code, which is
-  :func:`evaluate` with the functions.
+  default ``"fast"`` runs exactly the scheme above through the blocks' compiled kernels
+  composed in :mod:`seamanip.vehicles.coupled_kernels` (numba; whole stretches of macro
+  steps per call, between controller ticks and output samples); ``"reference"`` through
+  :func:`evaluate` and the blocks' numpy functions, one macro step per call. Each kernel
+  is tested against its reference function on random states (1e-12 relative) and whole
+  runs of both implementations agree to rounding
+  (``tests/vehicles/test_coupled_kernels.py``, ``tests/systems/test_rov_system_fast.py``).
 
 Deviations and limits (declared)
 --------------------------------
@@ -882,11 +876,9 @@ def simulate(
     progress, should_stop : callable, optional
         Progress report ``(fraction, message)`` and stop request.
     implementation : {"fast", "reference"}
-        Multirate only: ``"fast"`` runs the same method through the overhead-free
-        right-hand side (:class:`_FastSystem`, :class:`_FastTether`; equal to the reference
-        to rounding, tested) when the system is covered (quasi-static electrics, still
-        water, a tether with uniform payout and no bending/seabed/end body), else the
-        reference code; ``"reference"`` always runs :func:`evaluate` and functions.
+        Multirate only: ``"fast"`` runs the compiled block kernels
+        (:mod:`seamanip.vehicles.coupled_kernels`), ``"reference"`` :func:`evaluate` and
+        the blocks' numpy functions; the same scheme, equal to rounding (tested).
     controllers, sensors : sequence
         Controllers and sensors in the loop (:func:`seamanip.sim.loop.simulate`); without a
         servo (``system.controller is None``) a controller must write ``V_joint``.
@@ -998,22 +990,18 @@ def subcycle_tether(
     return yy, loads_half, loads_end
 
 
-# split by concern: outputs, paper 000's catalogue and the fast implementation live in their
-# own modules; their names stay reachable from here (resolved on first use: PEP 562)
+# split by concern: outputs and paper 000's catalogue live in their own modules; their names
+# stay reachable from here (resolved on first use: PEP 562)
 _MOVED = {
     "decompose": "rov_outputs", "paper000_outputs": "rov_outputs",
     "total_momentum_world": "rov_outputs",
     "paper000_commands": "rov_catalogue", "paper000_system": "rov_catalogue",
     "paper000_vehicle_with_rmp": "rov_catalogue",
-    "_fast_supported": "rov_fast", "_fast_tether_supported": "rov_fast",
-    "_FastSystem": "rov_fast", "_FastTether": "rov_fast", "_FastWinch": "rov_fast",
-    "_lu_solve": "rov_fast", "_qs_current": "rov_fast", "_quat_matrix": "rov_fast",
-    "_crba_rnea_one": "rov_fast", "_joint_stacks": "rov_fast", "_motor_consts": "rov_fast",
 }
 
 
 def __getattr__(name: str) -> Any:
-    """Names moved to :mod:`.rov_outputs`, :mod:`.rov_catalogue` and :mod:`.rov_fast`."""
+    """Names moved to :mod:`.rov_outputs` and :mod:`.rov_catalogue`."""
     if name in _MOVED:
         import importlib
 

@@ -34,7 +34,7 @@ winch_command, tether, tether_top, tether_length``). Then:
   PID-integrator rate, ``T_J``, ``T_F``, stuck flags (0/1), lock wrench (6), the hull's
   ``f`` (6), the tether wrench on the hull ``T_T`` (6), at offsets ``aux_offsets(n)``.
 * :func:`run_multirate` ``(*pk.loop_args, x0, n_steps, H, per_out, courant,
-  winch_subcycle, U, QR, X_out) -> (status, steps_done, n_rhs, n_tether)`` is
+  winch_subcycle, U, QR, X_out, V_in, hold_V) -> (status, steps_done, n_rhs, n_tether)`` is
   ``rov_system``'s multirate scheme for whole stretches of macro steps in one compiled
   call: RK4 at the macro step ``H`` for the mech state with the controller sampled at
   each step start (zero-order hold, discrete PID integrator), the tether sub-cycled at
@@ -183,8 +183,9 @@ def pack_rov_system(system: Any) -> CoupledPack:
     sp[S_G] = system.gravity
     sp[S_FRIC] = 1.0 if system.friction else 0.0
     sp[S_DYN] = 1.0 if system.electrical == "dynamic" else 0.0
-    sp[S_KP], sp[S_KI], sp[S_KD] = c.kp, c.ki, c.kd
-    sp[S_FF] = 1.0 if c.feedforward else 0.0
+    if c is not None:  # without a servo the joints take held voltages (run_multirate)
+        sp[S_KP], sp[S_KI], sp[S_KD] = c.kp, c.ki, c.kd
+        sp[S_FF] = 1.0 if c.feedforward else 0.0
     sp[S_WINCH] = 0.0 if system.winch is None else 1.0
     tm = system.tether
     sp[S_TETHER] = 0.0 if tm is None else 1.0
@@ -193,7 +194,7 @@ def pack_rov_system(system: Any) -> CoupledPack:
     iq = k
     iqd = iq + n
     iie = iqd + n
-    icur = iie + n
+    icur = iie + (n if c is not None else 0)  # no servo, no integrator states
     iw = icur + (n if system.electrical == "dynamic" else 0)
     nm = iw + (3 if system.winch is not None else 0)
     sp[S_IQ:S_NM + 1] = [iq, iqd, iie, icur, iw, nm]
@@ -667,7 +668,7 @@ def _tether_winch_cycle(tpar, N, m, wp, Rd, y0, w0, m_sub, h, top, p0, v0, a0, c
 def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, sp: Array,
                   locked: Array, wp: Array, tpar: Array, x0: Array, n_steps: int, H: float,
                   per_out: int, courant: float, winch_subcycle: bool, U: Array, QR: Array,
-                  X_out: Array) -> tuple[int, int, int, int]:
+                  X_out: Array, V_in: Array, hold_V: bool) -> tuple[int, int, int, int]:
     """``n_steps`` macro steps of the multirate scheme in one compiled call.
 
     The scheme of ``rov_system.simulate(..., method="multirate")`` (module docstring):
@@ -703,6 +704,13 @@ def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, 
         Joint references at the half-steps.
     X_out : ndarray (n_steps // per_out, size)
         Filled with the states after steps ``per_out, 2 per_out, ...``.
+    V_in : ndarray (n,)
+        Joint voltages held over the stretch when ``hold_V`` (a platform without a servo,
+        driven by a controller in the loop); ignored otherwise.
+    hold_V : bool
+        Hold ``V_in`` instead of running the servo; the servo-integrator entries of the
+        state are then integrated by RK4 like the rest (as ``rov_system.evaluate`` with a
+        given voltage).
 
     Returns
     -------
@@ -796,8 +804,11 @@ def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, 
                     Mend[a, b] = ends[29 + 3 * a + b]
             T0 = ends[6]
         j0 = 2 * step
+        if hold_V:
+            for j in range(n):
+                V[j] = V_in[j]
         st = coupled_rhs(hp, hc, tp, chain, drives, sp, locked, wp, xm, U[j0], QR[j0], V,
-                         True, F0, Mend, T0, tether, k1, aux)
+                         not hold_V, F0, Mend, T0, tether, k1, aux)
         if st != 0:
             return st, step, n_rhs, n_teth
         for j in range(n):
@@ -868,8 +879,9 @@ def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, 
         n_rhs += 3
         for a in range(nm):
             x[a] = xm[a] + H / 6 * (k1[a] + 2 * k2[a] + 2 * k3[a] + k4[a])
-        for j in range(n):
-            x[iie + j] = xm[iie + j] + H * ie_rate[j]
+        if not hold_V:
+            for j in range(n):
+                x[iie + j] = xm[iie + j] + H * ie_rate[j]
         nq = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
         for a in range(3, 7):
             x[a] = x[a] / nq
@@ -933,6 +945,10 @@ def simulate_multirate(system: Any, x0: Array, commands: Any, t_end: float, *,
     if winch_subcycle and system.winch is None:
         raise ValueError("simulate_multirate: winch_subcycle = True needs a winch "
                          "(system.winch is None)")
+    if system.controller is None:
+        raise ValueError("simulate_multirate: the platform has no servo "
+                         "(system.controller is None); drive its voltages from a controller "
+                         "in the run loop (systems.rov_plant.RovPlant)")
     pk = pack_rov_system(system)
     n_out = int(round(t_end / dt_out))
     n_steps = n_out * per_out
@@ -942,7 +958,8 @@ def simulate_multirate(system: Any, x0: Array, commands: Any, t_end: float, *,
     X[0] = x0
     st, done, n_rhs, n_teth = run_multirate(*pk.loop_args, x0, n_steps, float(macro_step),
                                             per_out, float(tether_courant),
-                                            bool(winch_subcycle), U, QR, X[1:])
+                                            bool(winch_subcycle), U, QR, X[1:],
+                                            np.zeros(system.rmp.n), False)
     if st != 0:
         t_fail = done * macro_step
         if st < 100:
@@ -958,6 +975,59 @@ def simulate_multirate(system: Any, x0: Array, commands: Any, t_end: float, *,
         raise RuntimeError(f"simulate_multirate: singular mass matrix at t = {t_fail:.4g} s "
                            f"(status {st})")
     return np.arange(n_out + 1) * dt_out, X, n_rhs, n_teth
+
+
+_LOADED: set[int] = set()
+
+
+def _cached(dispatcher: Any) -> bool:
+    """Whether numba's on-disk cache holds a valid entry for ``dispatcher``'s source."""
+    try:
+        return bool(dispatcher._cache._cache_file._load_index())
+    except Exception:  # numba internals moved: assume not cached (only a notice depends on it)
+        return False
+
+
+def ensure_loaded(pk: CoupledPack, size: int, notify: Any = None) -> bool:
+    """Load :func:`run_multirate` for ``pk``'s types before a timed run (compile if needed).
+
+    Numba compiles on the first call; this makes that call (zero steps) so that the
+    compile, or the load from numba's on-disk cache (about a second), happens outside
+    the run loop's timing, and says so first when it will compile.
+
+    Parameters
+    ----------
+    pk : CoupledPack
+        A packed system (:func:`pack_rov_system`).
+    size : int
+        Its full state size.
+    notify : callable, optional
+        ``notify(message)`` before a compile; default: a line on stderr.
+
+    Returns
+    -------
+    bool
+        True if it compiled (no valid cache entry).
+    """
+    key = pk.chain.shape[0] * 100000 + size
+    if key in _LOADED:
+        return False
+    compiling = not _cached(run_multirate)
+    if compiling:
+        msg = ("seamanip: compiling the coupled ROV kernels (numba; once per installed "
+               "version and machine, 1-3 minutes; cached afterwards)")
+        if notify is None:
+            import sys
+
+            print(msg, file=sys.stderr, flush=True)
+        else:
+            notify(msg)
+    n = pk.chain.shape[0]
+    run_multirate(*pk.loop_args, np.zeros(size), 0, 0.01, 1, 1.0, False,
+                  np.zeros((1, pk.tp.shape[0])), np.zeros((1, 3, n)), np.zeros((0, size)),
+                  np.zeros(n), False)
+    _LOADED.add(key)
+    return compiling
 
 
 def warm_up() -> tuple[float, bool]:

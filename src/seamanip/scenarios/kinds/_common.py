@@ -68,10 +68,15 @@ def run_loop(system: Any, x0: Any, t_end: float, ctx: Any, to_dataset: Any, *,
         ctx.checkpoint(lambda: to_dataset(run))
 
     try:
-        return simulate(system, x0, t_end, progress=ctx.progress, should_stop=ctx.should_stop,
-                        on_checkpoint=checkpoint,
-                        checkpoint_every_s=getattr(ctx, "checkpoint_interval_s", 2.0),
-                        **options)
+        run = simulate(system, x0, t_end, progress=ctx.progress, should_stop=ctx.should_stop,
+                       on_checkpoint=checkpoint,
+                       checkpoint_every_s=getattr(ctx, "checkpoint_interval_s", 2.0),
+                       **options)
+        runs = getattr(ctx, "loop_runs", None)
+        if runs is not None and run.t.size:
+            runs.append({"simulated_s": float(run.t[-1] - run.t[0]), "wall_s": run.wall_s,
+                         "cpu_s": run.cpu_s})
+        return run
     except StepTooLargeError as e:
         raise SimulationError(str(e), step_field, value=step_value,
                               allowed=f"<= {e.bound:.4g} s" + (f" ({e.what})" if e.what
