@@ -430,6 +430,63 @@ class RovPlant(StepBound):
         raise RuntimeError(f"RovPlant: singular coupled mass matrix at t = {t_fail:.6g} s "
                            f"(kernel status {st})")
 
+    def mech_rhs(self, t: float, xm: Array, u_thr: Array, V: Array | None = None,
+                 TF: tuple | None = None) -> tuple[Array, Array, Array | None]:
+        """The coupled equations of the non-tether state (for systems composing this one).
+
+        :func:`seamanip.vehicles.coupled_kernels.coupled_rhs` (compiled implementation) or
+        :func:`~seamanip.systems.rov_system.evaluate` (reference), tested equal to 1e-12.
+
+        Parameters
+        ----------
+        t : float
+            Time [s] (the servo's joint reference is read at ``t``).
+        xm : ndarray
+            The state without the tether's nodes (``layout`` up to ``tether.nodes``).
+        u_thr : ndarray
+            Thruster signals.
+        V : ndarray, optional
+            Held joint voltages; None runs the servo.
+        TF : tuple, optional
+            Tether loads ``(force on the vehicle (NED), end mass matrix, top tension)``.
+
+        Returns
+        -------
+        dx : ndarray
+            Time derivative of ``xm``.
+        V : ndarray
+            The joint voltages used.
+        ie_rate : ndarray or None
+            The servo integrator's rate (None with held voltages).
+        """
+        s = self.model
+        n = s.rmp.n
+        if not self.fast:
+            x = np.zeros(self.L.size)
+            x[:xm.size] = xm
+            cmd = rs.Commands(self.q_ref, lambda tt: u_thr)
+            ev = rs.evaluate(s, t, x, cmd, voltage=V, tether_force=TF)
+            return (ev.dx[:xm.size], ev.voltage,
+                    None if V is not None else ev.dx[self.L.ie].copy())
+        pk = self._pk
+        dx = np.empty(xm.size)
+        aux = np.empty(4 * n + 18)
+        qref = np.array(self.q_ref(t), dtype=float).reshape(3, n)
+        Vv = np.zeros(n) if V is None else np.array(V, dtype=float)
+        if TF is None:
+            F, M, T0, on = np.zeros(3), np.zeros((3, 3)), 0.0, False
+        else:
+            F, M, T0, on = (np.array(TF[0], dtype=float), np.array(TF[1], dtype=float),
+                            float(TF[2]), True)
+        st = self._ck.coupled_rhs(*pk.rhs_args, np.array(xm, dtype=float),
+                                  np.array(u_thr, dtype=float), qref, Vv, V is None, F, M,
+                                  T0, on, dx, aux)
+        if st != 0:
+            raise RuntimeError(f"RovPlant: the coupled right-hand side failed at t = {t:.6g} s "
+                               f"(kernel status {st}: 1-99 a thruster signal outside [-1, 1], "
+                               "100+ a singular mass matrix)")
+        return dx, Vv, (aux[:n].copy() if V is None else None)
+
     def _sample_q_ref(self, t: float, n_steps: int, H: float) -> Array:
         """Joint references at the half-steps ``t + j H / 2`` (as the kernel reads them)."""
         m = 2 * n_steps + 1

@@ -40,8 +40,8 @@ integrated **with the tether** in the sub-cycle (one RK4 on ``[tether; rod]``, t
 driven by the line's end load ``|F_0|`` at every stage), at a sub-step no larger than the
 end stop's RK4 bound (:func:`seamanip.actuators.heave_compensator.max_stable_step`).
 
-Two implementations of the same scheme: ``"fast"`` (the overhead-free right-hand side of
-the hull and platform, ``rov_fast._FastSystem``, and the compiled tether kernel
+Two implementations of the same scheme: ``"fast"`` (the compiled right-hand side of the
+hull and platform, :meth:`RovPlant.mech_rhs`, and the compiled tether kernel
 :func:`seamanip.tether.kernels.integrate_rk4_fixed` with the top polynomial and the
 waves; with the compensator the compiled right-hand side per stage) and ``"reference"``
 (:func:`seamanip.systems.rov_system.evaluate` and the tether's numpy functions); tested
@@ -303,7 +303,7 @@ class ShipRovChain(StepBound):
         self.waves = waves
         self.compensator = compensator
         self.winch_input = bool(winch_input)
-        self.fast = self.rov.fast and self.rov._kern is not None
+        self.fast = self.rov.fast
         self.q_ref = self.rov.q_ref
         self.voltage_mode = self.rov.voltage_mode
         n = self.L.size
@@ -515,7 +515,7 @@ class ShipRovChain(StepBound):
         v_a = R @ vp
         waves = self.waves
         fast = self.fast
-        kern = rp._kern
+        from seamanip.tether import kernels as kern
 
         def tinp(p_top: Array, v_top: Array, pb: Array, vb: Array, Lc: float, Ldc: float,
                  tt: float) -> tl.TetherInputs:
@@ -531,11 +531,11 @@ class ShipRovChain(StepBound):
         M_end = el.bottom_mass
 
         if fast:
-            fs = rp._fs
+            u_thr = np.asarray(u["u"], dtype=float)
 
             def mech(tt: float, xm_: Array, TF: tuple | None, V: Array | None = None
                      ) -> tuple[Array, Array, Array | None]:
-                d, VV, ie = fs.mech(tt, xm_, commands, V, TF)
+                d, VV, ie = rp.mech_rhs(tt, xm_, u_thr, V, TF)
                 if wcmd is not None and TF is not None:
                     d[L.winch] = winch_rhs(winch, xm_[L.winch], wcmd, TF[2])
                 return d, VV, ie
@@ -611,7 +611,8 @@ class ShipRovChain(StepBound):
         phc = self.compensator
         waves = self.waves
         fast = self.fast
-        kern = self.rov._kern
+        from seamanip.tether import kernels as kern
+
         az0 = float(self.top.state(t)[2][2])
         daz = (float(self.top.state(t + H)[2][2]) - az0) / H
 
