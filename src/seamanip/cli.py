@@ -159,8 +159,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
         _print_summary(s, f"{sc.kind} scenario {sc.path.name}: {state}, {s['wall_time_s']:.3g} s")
         rl = s.get("run_loop") or {}
         if rl.get("real_time_factor"):
+            cp = (f"; {rl['checkpoints']} checkpoints written in {rl['checkpoint_wall_s']:.3g} s"
+                  if rl.get("checkpoints") else "")
             print(f"run loop: {rl['simulated_s']:.4g} s simulated in {rl['wall_s']:.3g} s "
-                  f"wall ({rl['real_time_factor']:.3g}x real time, {rl['cpu_s']:.3g} s CPU)")
+                  f"wall ({rl['real_time_factor']:.3g}x real time; {rl['cpu_s']:.3g} s CPU, "
+                  f"{rl.get('real_time_factor_cpu', 0):.3g}x){cp}")
         pngs = sorted(p.name for p in out.glob("*.png"))
         print(_esc(f"results: {out}/results.nc, {out}/summary.json"
                    + (f"; figures: {', '.join(pngs)}" if pngs else "")))

@@ -30,9 +30,7 @@ RTOL = 1e-9
 SUMMARY_ATOL = 1e-12
 
 #: scenario -> (dotted duration field, shortened duration [s], time margin before it [s])
-SHORTENED = {
-    "rov_camera_pan": ("simulation.duration_s", 8.0, 0.2),
-}
+SHORTENED: dict[str, tuple[str, float, float]] = {}
 
 #: scenarios whose fixture itself is a shortened run (compared whole, summary included)
 SHORT_FIXTURE = mf.SHORT_FIXTURE

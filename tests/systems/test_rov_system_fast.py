@@ -162,3 +162,19 @@ def test_tether_blow_up_in_a_stretch_names_the_tether(case2):
         simulate(plant, x0, 5.0, dt_out=0.1, method="fixed", step=0.01)
     part = e.value.partial
     assert part is not None and part.t.size >= 1 and np.all(np.isfinite(part.x))
+
+
+def test_decompose_many_compiled_equals_reference(case2):
+    """The RMP-law split of a record through the kernels equals decompose() per sample."""
+    from seamanip.systems.rov_outputs import decompose_many
+
+    s, cmd, x0 = case2
+    r = rs.simulate(s, x0, cmd, 1.0, dt_out=0.1, macro_step=0.01, method="multirate")
+    a = decompose_many(s, r.t, r.x, cmd)
+    b = decompose_many(s, r.t, r.x, cmd, compiled=False)
+    assert set(a) == set(b)
+    for k in a:
+        assert a[k].shape == b[k].shape
+        scale = max(float(np.max(np.abs(b[k].astype(float)))), 1e-300)
+        assert np.max(np.abs(a[k].astype(float) - b[k].astype(float))) <= 1e-10 * scale, k
+    assert np.max(np.abs(a["T_G"])) > 1.0 and np.max(a["tether_tension_bottom"]) > 1.0

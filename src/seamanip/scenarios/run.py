@@ -256,17 +256,23 @@ def loop_timing(runs: list[dict[str, float]]) -> dict[str, float]:
     Returns
     -------
     dict
-        ``simulated_s`` (summed over the loop's runs), ``wall_s``, ``cpu_s`` and
-        ``real_time_factor`` (simulated over wall time), or ``{}`` without a timed run.
+        ``simulated_s`` (summed over the loop's runs), ``wall_s``, ``cpu_s`` (the
+        stepping, without checkpoint writing), ``checkpoints`` and ``checkpoint_wall_s``,
+        ``real_time_factor`` (simulated over wall time) and ``real_time_factor_cpu``
+        (over CPU time: the measure on a shared machine), or ``{}`` without a timed run.
     """
     if not runs:
         return {}
     sim = sum(r["simulated_s"] for r in runs)
     wall = sum(r["wall_s"] for r in runs)
     cpu = sum(r["cpu_s"] for r in runs)
-    out = {"simulated_s": round(sim, 6), "wall_s": round(wall, 4), "cpu_s": round(cpu, 4)}
+    out = {"simulated_s": round(sim, 6), "wall_s": round(wall, 4), "cpu_s": round(cpu, 4),
+           "checkpoints": int(sum(r.get("checkpoints", 0) for r in runs)),
+           "checkpoint_wall_s": round(sum(r.get("checkpoint_wall_s", 0.0) for r in runs), 4)}
     if wall > 0:
         out["real_time_factor"] = round(sim / wall, 2)
+    if cpu > 0:
+        out["real_time_factor_cpu"] = round(sim / cpu, 2)
     return out
 
 

@@ -171,7 +171,12 @@ class Run:
         The system that ran (its ``layout`` labels ``x``).
     wall_s, cpu_s : float
         Wall-clock and process CPU time of the run [s] (the loop, from the start checks to
-        the last sample; not the model's construction).
+        the last sample; not the model's construction, the system's ``prepare`` or the
+        checkpoints' writing).
+    n_checkpoints : int
+        Checkpoints handed to ``on_checkpoint``.
+    checkpoint_wall_s : float
+        Wall time spent in ``on_checkpoint`` [s].
     """
 
     t: Array
@@ -188,6 +193,8 @@ class Run:
     system: Any = None
     wall_s: float = 0.0
     cpu_s: float = 0.0
+    n_checkpoints: int = 0
+    checkpoint_wall_s: float = 0.0
 
     @property
     def real_time_factor(self) -> float:
@@ -441,6 +448,9 @@ class _Recorder:
         self.us: list[dict[str, Array]] = []
         self.ys: list[dict[str, Array]] = []
         self.last_cp: float | None = None
+        self.cp_wall = 0.0
+        self.cp_cpu = 0.0
+        self.n_cp = 0
         self.last_poll = _time.perf_counter()
         self.stopped = False
         self.check = getattr(system, "check_state", None)
@@ -460,8 +470,12 @@ class _Recorder:
         if self.on_checkpoint is not None:
             now = _time.perf_counter()
             if self.last_cp is None or now - self.last_cp >= self.every:
-                self.last_cp = now
+                c0 = _time.process_time()
                 self.on_checkpoint(make_run(False))
+                self.last_cp = _time.perf_counter()  # the interval runs between writes
+                self.cp_wall += self.last_cp - now
+                self.cp_cpu += _time.process_time() - c0
+                self.n_cp += 1
 
     def _check(self, t: float, x: Array, y: dict | None, make_run: Callable[[bool], Run]
                ) -> None:
@@ -609,7 +623,8 @@ def simulate(
         return Run(np.array(rec.ts), np.array(rec.xs), _stack(rec.us), _stack(rec.ys),
                    ctl.finish_logs(), dict(ctl.sat_s), complete, counters["n_rhs"],
                    counters["n_steps"], counters["n_events"], dict(info), system,
-                   _time.perf_counter() - wall0, _time.process_time() - cpu0)
+                   _time.perf_counter() - wall0 - rec.cp_wall,
+                   _time.process_time() - cpu0 - rec.cp_cpu, rec.n_cp, rec.cp_wall)
 
     if method == "fixed":
         if step is None or not (np.isfinite(step) and step > 0):

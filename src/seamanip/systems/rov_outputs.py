@@ -3,8 +3,10 @@
 :func:`paper000_outputs` gives paper 000's Fig. 2 outputs (``P/H/Omega/V_PMP``, ``P/H/Omega_TE``,
 ``q/qd_RMP``) in the paper's frames (Y up; roll theta, course phi, trim psi) with the RMP-law
 terms; :func:`total_momentum_world` the spatial momentum (the conservation test's quantity);
-:func:`decompose` one state's terms. The model and equations are in
-:mod:`seamanip.systems.rov_system`.
+:func:`decompose` one state's terms (reference functions) and :func:`decompose_many` a whole
+record's, through the compiled block kernels (the coupled right-hand side, RNEA, the tether's
+end loads; equal to :func:`decompose` to 1e-10, tested), which the run loop's checkpoints
+and long records need. The model and equations are in :mod:`seamanip.systems.rov_system`.
 """
 
 from __future__ import annotations
@@ -127,24 +129,104 @@ def paper000_outputs(system: ROVSystem, res: SimulationResult,
     out["qd_RMP"] = qd
     out["P_TE_rel_BCS"] = fr.frd_to_paper000_vec(Tte[:, :3, 3])
     if commands is not None:
-        names = ("T_J", "T_F", "T_C", "T_G", "T_BE", "T_RMP", "lock_wrench", "T_T",
-                 "voltage")
-        ser: dict[str, list] = {k: [] for k in names}
-        ser["stuck"] = []
-        ser["tether_tension_bottom"] = []
-        for k in range(len(res.t)):
-            d = decompose(system, res.t[k], X[k], commands)
-            for nm in names:
-                ser[nm].append(d[nm])
-            ser["stuck"].append(d["stuck"])
-            ser["tether_tension_bottom"].append(d["tether_tension_bottom"])
-        for nm, v in ser.items():
-            out[nm] = np.array(v)
+        for nm, v in decompose_many(system, res.t, X, commands).items():
+            out[nm] = v
         # wrenches in the paper's BCS
         for nm in ("T_RMP", "lock_wrench", "T_T"):
             w = out[nm]
             out[nm] = np.concatenate([fr.frd_to_paper000_vec(w[:, :3]),
                                       fr.frd_to_paper000_vec(w[:, 3:])], axis=1)
+    return out
+
+
+_SERIES = ("T_J", "T_F", "T_C", "T_G", "T_BE", "T_RMP", "lock_wrench", "T_T", "voltage",
+           "stuck", "tether_tension_bottom")
+
+
+def decompose_many(system: ROVSystem, t: ArrayLike, X: ArrayLike, commands: Commands,
+                   compiled: bool = True) -> dict[str, Array]:
+    """:func:`decompose` at every sample of a record, as arrays.
+
+    Parameters
+    ----------
+    system : ROVSystem
+    t : array_like (k,)
+        Times [s].
+    X : array_like (k, size)
+        States.
+    commands : Commands
+        The joint reference and thruster commands of the run.
+    compiled : bool
+        Through the compiled kernels (default; a platform with a servo) or
+        :func:`decompose` per sample.
+
+    Returns
+    -------
+    dict of name -> ndarray (k, ...)
+        ``T_J, T_F, T_C, T_G, T_BE, T_RMP, lock_wrench, T_T, voltage, stuck,
+        tether_tension_bottom`` (as :func:`decompose`).
+    """
+    t = np.asarray(t, float)
+    X = np.asarray(X, float)
+    if not compiled or system.controller is None:
+        rows = [decompose(system, float(t[k]), X[k], commands) for k in range(t.size)]
+        return {nm: np.array([r[nm] for r in rows]) for nm in _SERIES}
+    from seamanip.dynamics import kernels as dk
+    from seamanip.tether import kernels as tk
+    from seamanip.vehicles import coupled_kernels as ck
+
+    pk = ck.pack_rov_system(system)
+    L = build_layout(system)
+    nm = L.mech.stop
+    n = system.rmp.n
+    ao = ck.aux_offsets(n)
+    tm = system.tether
+    g = np.array([0.0, 0.0, system.gravity])
+    z3, z6, zn = np.zeros(3), np.zeros(6), np.zeros(n)
+    k_n = t.size
+    out = {"T_J": np.empty((k_n, n)), "T_F": np.empty((k_n, n)), "T_C": np.empty((k_n, n)),
+           "T_G": np.empty((k_n, n)), "T_BE": np.empty((k_n, n)),
+           "T_RMP": np.empty((k_n, 6)), "lock_wrench": np.empty((k_n, 6)),
+           "T_T": np.empty((k_n, 6)), "voltage": np.empty((k_n, n)),
+           "stuck": np.empty((k_n, n), bool), "tether_tension_bottom": np.zeros(k_n)}
+    dx = np.empty(nm)
+    aux = np.empty(4 * n + 18)
+    tau, w = np.empty(n), np.empty(6)
+    F, M, T0 = np.zeros(3), np.zeros((3, 3)), 0.0
+    for k in range(k_n):
+        x = X[k]
+        tk_ = float(t[k])
+        R = fr.quat_to_matrix(fr.quat_normalize(x[L.quat]))
+        nu = x[L.nu].copy()
+        q, qd = x[L.q].copy(), x[L.qd].copy()
+        if tm is not None:
+            el = tk.end_loads_fast(tm, x[L.tether], _tether_inputs(system, x[L.pos], R, nu,
+                                                                    x=x))
+            F, M, T0 = (np.array(el.bottom_force, float), np.array(el.bottom_mass, float),
+                        float(el.top_tension))
+            out["tether_tension_bottom"][k] = el.bottom_tension
+        V = np.zeros(n)
+        st = ck.coupled_rhs(*pk.rhs_args, x[:nm].copy(), np.asarray(commands.u_pmp(tk_), float),
+                            np.array(commands.q_ref(tk_), float).reshape(3, n), V, True, F, M,
+                            T0, tm is not None, dx, aux)
+        if st != 0:
+            raise RuntimeError(f"decompose_many: kernel status {st} at t = {tk_:.6g} s")
+        nud = dx[L.nu].copy()
+        qdd = dx[L.qd].copy()
+        out["T_J"][k] = aux[ao["T_J"]]
+        out["T_F"][k] = aux[ao["T_F"]]
+        out["stuck"][k] = aux[ao["stuck"]] > 0.5
+        out["lock_wrench"][k] = aux[ao["lock_wrench"]]
+        out["T_T"][k] = aux[ao["T_T"]]
+        out["voltage"][k] = V
+        dk.rnea(pk.chain, q, qd, zn, nu, z6, R, z3, tau, w)
+        out["T_C"][k] = tau
+        dk.rnea(pk.chain, q, zn, zn, z6, z6, R, g, tau, w)
+        out["T_G"][k] = tau
+        dk.rnea(pk.chain, q, zn, zn, z6, nud, R, z3, tau, w)
+        out["T_BE"][k] = tau
+        dk.rnea(pk.chain, q, qd, qdd, nu, nud, R, g, tau, w)
+        out["T_RMP"][k] = w
     return out
 
 

@@ -195,6 +195,15 @@ class RovPlant(StepBound):
         if method == "fixed":
             if self.fast:
                 self._ck.ensure_loaded(self._pk, self.layout.size)
+                if self.model.controller is not None:
+                    # the kernels of the outputs (checkpoints, results) load now, not in
+                    # the timed run
+                    from seamanip.systems.rov_outputs import decompose_many
+
+                    x = self._reference_state()
+                    u0 = self.inputs[0].default
+                    decompose_many(self.model, [0.0], x[None, :],
+                                   rs.Commands(self.q_ref, lambda t: u0))
             self._stability()
 
     def _commands(self, u: Mapping[str, Array]) -> rs.Commands:
@@ -303,13 +312,17 @@ class RovPlant(StepBound):
         cmd = rs.Commands(self.q_ref, lambda t: np.zeros(len(self.model.hull.rov.thrusters)))
         return rs.evaluate(self.model, 0.0, x, cmd, voltage=V, tether_force=TF).dx
 
+    def _reference_state(self) -> Array:
+        if self._x_ref is not None:
+            return self._x_ref.copy()
+        return rs.initial_state(self.model, (0.0, 0.0, 10.0))
+
     def _stability(self) -> tuple[float, str]:
         if self._bound is not None:
             return self._bound
         s = self.model
         L = self.L
-        x = (self._x_ref.copy() if self._x_ref is not None
-             else rs.initial_state(s, (0.0, 0.0, 10.0)))
+        x = self._reference_state()
         TF = None
         if s.tether is not None:
             inp = rs._tether_inputs(s, x[L.pos], fr.quat_to_matrix(x[L.quat]), x[L.nu], x=x)

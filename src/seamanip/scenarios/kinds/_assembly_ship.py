@@ -8,8 +8,6 @@ on its deck by :class:`seamanip.systems.ship_chain.ShipChainPlant`.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from seamanip.scenarios.base import RunContext, RunResult
@@ -131,18 +129,16 @@ def run(cfg, ctx: RunContext) -> RunResult:
     plant, x0 = build(cfg, None if ctx.scenario_path is None else ctx.scenario_path.parent)
     s = cfg.simulation
     T = min(s.duration_s, 10.0) if ctx.quick else s.duration_s
-    w0 = time.perf_counter()
     r = run_loop(plant, x0, T, ctx, lambda rr: _dataset(cfg, plant, rr),
                  step_field="simulation.macro_step_s", step_value=s.macro_step_s,
                  dt_out=s.output_dt_s, method="fixed", step=s.macro_step_s,
                  record_outputs=False)
-    wall = time.perf_counter() - w0
     ds = _dataset(cfg, plant, r)
     q, qc = ds["q"].values, ds["q_cmd"].values
     rpy, trpy = ds["ship_rpy"].values, ds["tool_attitude_change"].values
     summary = {
-        "simulated_time_s": float(r.t[-1]), "wall_time_s": wall,
-        "real_time_factor": float(r.t[-1] / wall) if wall > 0 else None,
+        "simulated_time_s": float(r.t[-1]), "wall_time_s": r.wall_s,
+        "real_time_factor": r.real_time_factor,
         "max_abs_ship_roll_deg": float(np.rad2deg(np.abs(rpy[:, 0]).max())),
         "max_abs_ship_pitch_deg": float(np.rad2deg(np.abs(rpy[:, 1]).max())),
         "ship_heave_std_m": float(ds["ship_heave"].std()),

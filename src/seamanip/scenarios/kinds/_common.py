@@ -75,7 +75,8 @@ def run_loop(system: Any, x0: Any, t_end: float, ctx: Any, to_dataset: Any, *,
         runs = getattr(ctx, "loop_runs", None)
         if runs is not None and run.t.size:
             runs.append({"simulated_s": float(run.t[-1] - run.t[0]), "wall_s": run.wall_s,
-                         "cpu_s": run.cpu_s})
+                         "cpu_s": run.cpu_s, "checkpoints": run.n_checkpoints,
+                         "checkpoint_wall_s": run.checkpoint_wall_s})
         return run
     except StepTooLargeError as e:
         raise SimulationError(str(e), step_field, value=step_value,

@@ -635,7 +635,6 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         from seamanip.scenarios.kinds import _assembly_ship
 
         return _assembly_ship.run(cfg, ctx)
-    import time
 
     from seamanip.scenarios.kinds._common import run_loop
     from seamanip.systems import rov_system as rs
@@ -652,7 +651,6 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     def to_dataset(r):
         return _dataset(cfg, plant, r, commands)
 
-    w0 = time.perf_counter()
     if s.method == "adaptive":
         run_ = run_loop(plant, x0, T, ctx, to_dataset, dt_out=s.output_dt_s, method="adaptive",
                         rk_method="DOP853", rtol=s.rtol, atol=s.atol, max_step=0.05,
@@ -662,9 +660,8 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                         step_value=s.macro_step_s, dt_out=s.output_dt_s, method="fixed",
                         step=s.macro_step_s, controllers=controllers, sensors=sensors,
                         record_outputs=False)
-    wall = time.perf_counter() - w0
     ds = to_dataset(run_)
-    summary = _summary(cfg, plant, run_, ds, wall)
+    summary = _summary(cfg, plant, run_, ds)
     return RunResult(ds, summary, plot(ds), complete=run_.complete)
 
 
@@ -727,9 +724,9 @@ def _dataset(cfg: Config, plant, r, commands):
     return ds
 
 
-def _summary(cfg: Config, plant, r, ds, wall: float) -> dict:
-    out = {"simulated_time_s": float(r.t[-1]), "wall_time_s": wall,
-           "real_time_factor": float(r.t[-1] / wall) if wall > 0 else None,
+def _summary(cfg: Config, plant, r, ds) -> dict:
+    out = {"simulated_time_s": float(r.t[-1]), "wall_time_s": r.wall_s,
+           "real_time_factor": r.real_time_factor,
            "n_rhs_evaluations": int(r.n_rhs),
            "input_saturation_s": {k: float(v) for k, v in r.saturation_s.items()}}
     if _paper000_platform(cfg):

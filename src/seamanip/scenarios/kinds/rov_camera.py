@@ -340,14 +340,11 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         Dataset with the paper's outputs; summary with the case checks; figures ``fig4``
         and ``fig6``.
     """
-    import time
-
     from seamanip.systems import rov_system as rs
 
     system, commands, x0 = build(cfg)
     s = cfg.simulation
     T = min(s.duration_s, 10.0) if ctx.quick else s.duration_s
-    w0 = time.perf_counter()
     from seamanip.scenarios.kinds._common import run_loop
 
     plant = _plant(cfg, system, commands, x0)
@@ -370,13 +367,12 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                        step_value=s.macro_step_s, dt_out=s.output_dt_s, method="fixed",
                        step=s.macro_step_s, record_outputs=False)
     res = result(run)
-    wall = time.perf_counter() - w0
     out = rs.paper000_outputs(system, res, commands)
     ds = _dataset(system, res, out, cfg)
     summary = {
         "simulated_time_s": float(res.t[-1]),
-        "wall_time_s": wall,
-        "real_time_factor": float(res.t[-1] / wall) if wall > 0 else None,
+        "wall_time_s": run.wall_s,
+        "real_time_factor": run.real_time_factor,
         "n_rhs_evaluations": int(res.n_rhs),
     }
     summary.update(case_summary(ds))
