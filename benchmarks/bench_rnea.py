@@ -2,7 +2,8 @@
 
 Same inputs, one process:
 
-* ours: ``seamanip.dynamics.rnea.rnea`` -- one vectorised call for all 30 001 samples;
+* ours: ``seamanip.dynamics.rnea.rnea`` -- one vectorised call for all 30 001 samples (and
+  its compiled variant ``implementation="compiled"``, a numba loop over the samples);
 * Pinocchio 4: ``pin.rnea`` looped from Python over the samples, free-flyer root joint
   (zero base inertia) carrying the prescribed base pose, twist and acceleration;
 * Robotics Toolbox (``roboticstoolbox-python``) ``DHRobot.rne`` over the whole trajectory:
@@ -100,13 +101,18 @@ def pinocchio_model(chain):
 
 
 def median_time(fn, repeats: int) -> float:
-    """Median wall time of ``fn()`` over ``repeats`` runs [s]."""
+    """Median CPU time of ``fn()`` over ``repeats`` runs [s] (one thread: the fair measure
+    on a shared machine)."""
     ts = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         fn()
-        ts.append(time.perf_counter() - t0)
+        ts.append(time.process_time() - t0)
     return float(np.median(ts))
+
+
+#: headline ratio of the last ``main()`` (read by ``benchmarks/run_all.py``)
+RESULT: dict[str, float] = {}
 
 
 def main() -> None:
@@ -133,9 +139,13 @@ def main() -> None:
     t, q, qd, qdd, pos, bm = trajectory(T)
     g = np.array([0.0, 0.0, 9.81])  # NED
 
-    def ours():
+    def ours():  # the default: the recursion vectorised over the samples
         return rnea(chain, q, qd, qdd, base_twist=bm.twist, base_accel=bm.accel, gravity=g,
                     base_rotation=bm.rotation)
+
+    def ours_compiled():
+        return rnea(chain, q, qd, qdd, base_twist=bm.twist, base_accel=bm.accel, gravity=g,
+                    base_rotation=bm.rotation, implementation="compiled")
 
     model = pinocchio_model(chain)
     data = model.createData()
@@ -158,14 +168,18 @@ def main() -> None:
     err_w = np.max(np.abs(res.base_wrench + ref[:, :6])) / np.max(np.abs(ref[:, :6]))
 
     t_ours = median_time(ours, args.repeats)
+    ours_compiled()  # compile or load numba's cache outside the timing
+    t_cc = median_time(ours_compiled, args.repeats)
     t_pin = median_time(pin_loop, max(5, args.repeats // 2 + 1))
 
     print(f"inverse dynamics, 6-joint arm, {T} samples (30 s at 1 kHz), one process")
     print(f"agreement: ours vs Pinocchio  tau {err_tau:.1e}, base wrench {err_w:.1e} (relative)")
     print("moving base (6-DoF twist + acceleration + attitude + gravity):")
     print(f"  ours (vectorised)     median {t_ours * 1e3:8.1f} ms")
+    print(f"  ours (compiled loop)  median {t_cc * 1e3:8.1f} ms")
     print(f"  Pinocchio rnea loop   median {t_pin * 1e3:8.1f} ms   "
-          f"pinocchio/ours = {t_pin / t_ours:5.2f}")
+          f"pinocchio/ours = {t_pin / t_ours:5.2f} (compiled loop: {t_pin / t_cc:5.2f})")
+    RESULT["rnea_pinocchio_over_ours"] = t_pin / t_ours
     if rtb is None:
         return
 

@@ -89,6 +89,7 @@ def main():
     s_wall = statistics.median(r[0] for r in res[1]) / statistics.median(r[0] for r in res[2])
     print(f"speed-up 2 vs 1 workers (wall, incl. cluster start): {s_wall:.2f}x")
     shutil.rmtree(root, ignore_errors=True)
+    return {"speedup": s_wall}
 
 
 if __name__ == "__main__":

@@ -175,3 +175,25 @@ def test_locked_solve_without_friction():
         assert _rel(a, a_ref) < 1e-12
         if nl:  # the multipliers are the constraint forces: M a - f = E lambda
             assert _rel(lam, (M @ a - f)[locked]) < 1e-10
+
+
+@pytest.mark.parametrize("chain", _chains()[::3])
+def test_rnea_batch_equals_numpy_recursion(chain):
+    """``rnea(implementation="compiled")`` (one kernel loop over samples) = the numpy
+    recursion on 300 random samples of a moving base with gravity, to 1e-12."""
+    rng = np.random.default_rng(chain.n)
+    N, n = 300, chain.n
+    q, qd, qdd = (rng.normal(size=(N, n)) for _ in range(3))
+    nu, nud = rng.normal(size=(N, 6)), rng.normal(size=(N, 6))
+    R = fr.rpy_to_matrix(rng.uniform(-0.4, 0.4, size=(N, 3)))
+    kw = dict(base_twist=nu, base_accel=nud, gravity=G, base_rotation=R)
+    a = rnea(chain, q, qd, qdd, implementation="compiled", **kw)
+    b = rnea(chain, q, qd, qdd, implementation="numpy", **kw)
+    assert _rel(a.tau, b.tau) < REL and _rel(a.base_wrench, b.base_wrench) < REL
+    c = rnea(chain, q, implementation="compiled",
+             **{k: v for k, v in kw.items() if k != "base_accel"})  # qd = qdd = 0
+    d = rnea(chain, q, implementation="numpy",
+             **{k: v for k, v in kw.items() if k != "base_accel"})
+    assert _rel(c.tau, d.tau) < REL
+    with pytest.raises(ValueError, match="f_ext"):
+        rnea(chain, q, implementation="compiled", f_ext=np.zeros((N, n, 6)))

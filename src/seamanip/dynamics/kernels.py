@@ -63,6 +63,7 @@ __all__ = [
     "mass_matrix",
     "floating_terms",
     "rnea",
+    "rnea_batch",
     "lu_solve",
     "kkt_solve",
     "stick_slip_solve",
@@ -437,6 +438,40 @@ def rnea(cp: Array, q: Array, qd: Array, qdd: Array, v0: Array, a0: Array, R: Ar
     _rnea(cp, Xs, Rs, q, qd, qdd, v0, a0, g0, tau, fB)
     for b in range(6):
         base_wrench[b] = -fB[b]
+
+
+@nb.njit(cache=True)
+def rnea_batch(cp: Array, Q: Array, QD: Array, QDD: Array, V0: Array, A0: Array, G0: Array,
+               TAU: Array, W: Array) -> None:
+    """:func:`rnea` over ``N`` samples in one call, gravity given in base axes.
+
+    Parameters
+    ----------
+    cp : ndarray (n, 117)
+        Chain table.
+    Q, QD, QDD : ndarray (N, n)
+        Joint positions, velocities, accelerations.
+    V0, A0 : ndarray (N, 6)
+        Base twist ``nu`` and ``nu_dot`` (body axes).
+    G0 : ndarray (N, 3)
+        Gravity in base axes [m/s^2] (zeros: none).
+    TAU : ndarray (N, n)
+        Filled with the joint torques / forces.
+    W : ndarray (N, 6)
+        Filled with the wrench the chain exerts on the base (base axes, about its origin).
+
+    Returns
+    -------
+    None
+    """
+    n = cp.shape[0]
+    Xs = np.empty((n, 6, 6))
+    fB = np.empty(6)
+    for k in range(Q.shape[0]):
+        Rs = _transforms(cp, Q[k], Xs)
+        _rnea(cp, Xs, Rs, Q[k], QD[k], QDD[k], V0[k], A0[k], G0[k], TAU[k], fB)
+        for b in range(6):
+            W[k, b] = -fB[b]
 
 
 @nb.njit(cache=True)

@@ -619,6 +619,7 @@ def rnea(
     base_rotation: ArrayLike | None = None,
     gravity_base: ArrayLike | None = None,
     f_ext: ArrayLike | None = None,
+    implementation: str = "numpy",
 ) -> InverseDynamics:
     """Inverse dynamics of a chain on a moving base (recursive Newton-Euler).
 
@@ -642,16 +643,43 @@ def rnea(
         Gravity in base axes (overrides ``gravity`` and ``base_rotation``).
     f_ext : array_like, shape (..., n, 6), optional
         External wrench on each link, link axes, about the link origin [N, N m].
+    implementation : {"numpy", "compiled"}
+        ``"numpy"`` (default): this module's recursion vectorised over the samples (the
+        reference); ``"compiled"``: :func:`seamanip.dynamics.kernels.rnea_batch` (numba,
+        one loop over the samples, no ``f_ext``; tested equal to the reference to 1e-12).
+        Measured on 30 001 samples of a 6-joint arm the vectorised numpy recursion is the
+        faster (2.4 vs 3.7 us per sample, ``benchmarks/bench_rnea.py``), so it stays
+        the default.
 
     Returns
     -------
     InverseDynamics
         ``(tau, base_wrench)``; see the module docstring for the sign convention.
     """
+    if implementation not in ("numpy", "compiled"):
+        raise ValueError(f"rnea: implementation = {implementation!r}; allowed 'numpy' or "
+                         "'compiled'")
     g_base = gravity_in_base(gravity, base_rotation, gravity_base)
     P = _prepare(chain, "rnea", q, qd, qdd, base_twist, base_accel, g_base, f_ext)
+    N = P.q.shape[0]
+    if implementation == "compiled" and P.fext is not None:
+        raise ValueError("rnea: implementation 'compiled' takes no f_ext; use 'numpy'")
+    if implementation == "compiled":
+        from seamanip.dynamics import kernels as dk
+
+        n = chain.n
+
+        def full(x: Array | None, m: int) -> Array:
+            return np.zeros((N, m)) if x is None else np.ascontiguousarray(x, dtype=float)
+
+        tau = np.empty((N, n))
+        w = np.empty((N, 6))
+        dk.rnea_batch(dk.pack_chain(chain), full(P.q, n), full(P.qd, n), full(P.qdd, n),
+                      full(P.v0, 6), full(P.a0, 6), full(P.g0, 3), tau, w)
+        return InverseDynamics(tau.reshape(P.batch + (n,)), w.reshape(P.batch + (6,)))
     tau, fB = _rnea_flat(_chain_data(chain), P.q, P.qd, P.qdd, P.v0, P.a0, P.g0, P.fext)
     return InverseDynamics(tau.reshape(P.batch + (chain.n,)), (-fB).reshape(P.batch + (6,)))
+
 
 
 def link_twists(

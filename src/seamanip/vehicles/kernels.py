@@ -54,7 +54,7 @@ from seamanip.vehicles.rov import RovModel
 
 Array = NDArray[np.float64]
 
-__all__ = ["pack_hull", "hull_terms", "vehicle_rhs", "quat_matrix", "current_at"]
+__all__ = ["pack_hull", "hull_terms", "vehicle_rhs", "rk4_span", "quat_matrix", "current_at"]
 
 # hull vector layout
 H_M, H_MRB, H_MA, H_MINV = 0, 36, 72, 108
@@ -392,3 +392,76 @@ def vehicle_rhs(hp: Array, cp: Array, tp: Array, x: Array, u: Array, wrench_body
             s += hp[H_MINV + 6 * a + b] * scratch_f[b]
         dx[7 + a] = s
     return 0
+
+
+@nb.njit(cache=True)
+def rk4_span(hp: Array, cp: Array, tp: Array, x0: Array, n_steps: int, H: float,
+             per_out: int, u: Array, X_out: Array) -> tuple[int, int]:
+    """``n_steps`` classical RK4 steps of :func:`vehicle_rhs` with the commands held.
+
+    The run loop's fixed mode for the vehicle alone (one RK4 step of ``rov.rhs`` per step,
+    then the quaternion normalised), in one compiled call.
+
+    Parameters
+    ----------
+    hp, cp, tp : ndarray
+        Packed hull (:func:`pack_hull`).
+    x0 : ndarray
+        Hull state at the first step.
+    n_steps : int
+        Steps.
+    H : float
+        Step [s].
+    per_out : int
+        Store the state every ``per_out`` steps.
+    u : ndarray (n,)
+        Thruster commands (held).
+    X_out : ndarray (n_steps // per_out, size)
+        Filled with the states after steps ``per_out, 2 per_out, ...``.
+
+    Returns
+    -------
+    status : int
+        0, or the first non-zero status of :func:`hull_terms`.
+    steps : int
+        Steps completed.
+    """
+    m = x0.size
+    x = x0.copy()
+    xs = np.empty(m)
+    k1, k2, k3, k4 = np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+    z6 = np.zeros(6)
+    z3 = np.zeros((0, 3))
+    sf = np.empty(6)
+    sp = np.empty((5, 6))
+    st_ = np.empty((tp.shape[0], 7))
+    n_out = 0
+    for step in range(n_steps):
+        st = vehicle_rhs(hp, cp, tp, x, u, z6, z3, z3, k1, sf, sp, st_)
+        if st != 0:
+            return st, step
+        for a in range(m):
+            xs[a] = x[a] + 0.5 * H * k1[a]
+        st = vehicle_rhs(hp, cp, tp, xs, u, z6, z3, z3, k2, sf, sp, st_)
+        if st != 0:
+            return st, step
+        for a in range(m):
+            xs[a] = x[a] + 0.5 * H * k2[a]
+        st = vehicle_rhs(hp, cp, tp, xs, u, z6, z3, z3, k3, sf, sp, st_)
+        if st != 0:
+            return st, step
+        for a in range(m):
+            xs[a] = x[a] + H * k3[a]
+        st = vehicle_rhs(hp, cp, tp, xs, u, z6, z3, z3, k4, sf, sp, st_)
+        if st != 0:
+            return st, step
+        for a in range(m):
+            x[a] = x[a] + (H / 6.0) * (k1[a] + 2.0 * k2[a] + 2.0 * k3[a] + k4[a])
+        nq = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
+        for a in range(3, 7):
+            x[a] = x[a] / nq
+        if (step + 1) % per_out == 0 and n_out < X_out.shape[0]:
+            for a in range(m):
+                X_out[n_out, a] = x[a]
+            n_out += 1
+    return 0, n_steps

@@ -5,6 +5,10 @@ Fossen's 6-DoF model with added mass, damping, restoring and the thrusters' moto
 paper 000's PMP, PSU, HE and BGE blocks) with the names the run loop
 (:func:`seamanip.sim.loop.simulate`) needs: state blocks, the thruster input ``u`` (each in
 [-1, 1]), outputs for sensors and controllers, and a step bound from its own Jacobian.
+In the run loop's fixed mode the steps go through the compiled kernel
+(:func:`seamanip.vehicles.kernels.rk4_span`: stretches of RK4 steps of
+:func:`~seamanip.vehicles.kernels.vehicle_rhs`, tested equal to ``rov.rhs``) unless
+``implementation="reference"``.
 """
 
 from __future__ import annotations
@@ -35,11 +39,19 @@ class VehiclePlant(StepBound):
         Thruster signals held until a controller writes ``u`` (default 0).
     x_ref : array_like, optional
         Reference state of :meth:`max_stable_step` (default: at rest at 10 m depth).
+    implementation : {"fast", "reference"}
+        Fixed-step mode: ``"fast"`` steps through the compiled kernel in stretches
+        (``advance_span``), ``"reference"`` one RK4 step of :meth:`rhs` per step.
     """
 
     def __init__(self, model: rv.RovModel, u0: ArrayLike | None = None,
-                 x_ref: ArrayLike | None = None) -> None:
+                 x_ref: ArrayLike | None = None, implementation: str = "fast") -> None:
+        if implementation not in ("fast", "reference"):
+            raise ValueError(f"VehiclePlant: implementation = {implementation!r}; allowed "
+                             "'fast' or 'reference'")
         self.model = model
+        self.fast = implementation == "fast"
+        self.advance_span = self._advance_span if self.fast else None
         n = rv.state_size(model)
         self.layout = StateLayout([
             Block("hull.position", 3, "m", "hull origin, NED"),
@@ -109,6 +121,39 @@ class VehiclePlant(StepBound):
         """
         x[3:7] /= np.linalg.norm(x[3:7])
         return x
+
+    def prepare(self, method: str) -> None:
+        """Before a timed fixed-step run: load (or compile) the kernel.
+
+        Parameters
+        ----------
+        method : str
+            The run loop's mode.
+
+        Returns
+        -------
+        None
+        """
+        if method == "fixed" and self.fast:
+            x = self._x_ref.copy()
+            self._advance_span(0.0, x, {"u": self.inputs[0].initial()}, 1e-3, 1)
+        self._stability()
+
+    def _advance_span(self, t: float, x: Array, u: Mapping[str, Array], H: float,
+                      n_steps: int, per_out: int | None = None) -> Array:
+        """``n_steps`` RK4 steps with ``u`` held, states every ``per_out`` steps."""
+        from seamanip.vehicles import kernels as vk
+
+        hp, cp, tp = vk.pack_hull(self.model)
+        per_out = n_steps if per_out is None else int(per_out)
+        X = np.empty((n_steps // per_out, x.size))
+        st, done = vk.rk4_span(hp, cp, tp, np.array(x, dtype=float), int(n_steps), float(H),
+                               per_out, np.array(u["u"], dtype=float), X)
+        if st != 0:
+            raise ValueError(f"VehiclePlant: thruster signal u = {np.asarray(u['u'])!r} at "
+                             f"t = {t + done * H:.6g} s rejected by the thruster model "
+                             f"(status {st}); allowed: finite, -1 <= u <= 1")
+        return X
 
     def _stability(self) -> tuple[float, str]:
         if self._bound is None:
