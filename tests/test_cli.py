@@ -25,7 +25,7 @@ damping_ratio = 0.1
 [forcing]
 type = "random"
 seed = 5
-[integration]
+[simulation]
 duration_s = 1.0
 """
 
@@ -67,7 +67,7 @@ def test_run_json_quiet_csv(tmp_path, scen, capsys):
     assert s["kind"] == "oscillator" and "results" in s
     assert cap.err == ""  # quiet: no progress bar
     df = pd.read_csv(out / "results.csv")
-    assert df.columns[0] == "time_s" and "x_m" in df.columns and len(df) == 1001
+    assert df.columns[0] == "time (s)" and "x (m)" in df.columns and len(df) == 1001
 
 
 def test_deterministic_bit_identical(tmp_path, scen):

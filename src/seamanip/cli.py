@@ -72,22 +72,12 @@ def _esc(text: str) -> str:
     return escape(text)
 
 
-def _fmt(v: Any) -> str:
-    if isinstance(v, float):
-        return f"{v:.6g}"
-    if isinstance(v, list) and len(v) <= 8:
-        return "[" + ", ".join(_fmt(x) for x in v) + "]"
-    if v is None:
-        return "-"
-    return str(v)
+def _print_summary(summary: dict[str, Any], title: str, hide: tuple[str, ...] = ()) -> None:
+    from seamanip.scenarios.report import summary_lines
 
-
-def _print_summary(summary: dict[str, Any], title: str) -> None:
     print(_esc(title))
-    res = summary.get("results", {})
-    width = max((len(k) for k in res), default=0)
-    for k, v in res.items():
-        print(f"  {k:<{width}}  {_fmt(v)}")
+    for line in summary_lines(summary.get("results", {}), hide=hide):
+        print(_esc(line))
 
 
 # --- commands ------------------------------------------------------------------------------
@@ -109,13 +99,15 @@ def _load(args: argparse.Namespace) -> Any:
 def _cmd_check(args: argparse.Namespace) -> int:
     sc = _load(args)
     extra = ""
+    report: dict[str, Any] = {"file": str(sc.path), "kind": sc.kind, "valid": True}
     if sc.sweep is not None:
         from seamanip.studies.sweep import plan_sweep
 
         plan = plan_sweep(sc, allow_large=args.allow_large)
         extra = f", sweep of {len(plan.cases)} cases over {', '.join(plan.parameters)}"
+        report["sweep"] = {"n_cases": len(plan.cases), "parameters": list(plan.parameters)}
     if args.json:
-        print(json.dumps({"file": str(sc.path), "kind": sc.kind, "valid": True}))
+        print(json.dumps(report))
     elif not args.quiet:
         files = "" if len(sc.sources) == 1 else f" (from {len(sc.sources)} files)"
         print(_esc(f"{sc.path}: valid {sc.kind!r} scenario{files}{extra}"))
@@ -156,7 +148,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(f"{out}")
     else:
         state = "complete" if outcome.complete else "INTERRUPTED, partial"
-        _print_summary(s, f"{sc.kind} scenario {sc.path.name}: {state}, {s['wall_time_s']:.3g} s")
+        _print_summary(s, f"{sc.kind} scenario {sc.path.name}: {state}, {s['wall_time_s']:.3g} s",
+                       tuple(getattr(sc.module, "SUMMARY_HIDE", ())))
         rl = s.get("run_loop") or {}
         if rl.get("real_time_factor"):
             cp = (f"; {rl['checkpoints']} checkpoints written in {rl['checkpoint_wall_s']:.3g} s"
@@ -515,6 +508,22 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _error_json(command: str, e: Any) -> dict[str, Any]:
+    """A :class:`~seamanip.scenarios.load.ScenarioError` as the ``--json`` error object."""
+    from seamanip.scenarios.run import json_ready
+
+    err: dict[str, Any] = {"command": command, "message": e.message, "file": e.file,
+                           "field": e.field, "allowed": e.allowed, "line": e.line,
+                           "column": e.column, "text": e.format()}
+    if e.value is not e.NO_VALUE:
+        try:
+            err["value"] = json_ready(e.value)
+            json.dumps(err["value"])
+        except (TypeError, ValueError):
+            err["value"] = repr(e.value)
+    return {"valid": False, "error": err, "exit_code": EXIT_USAGE}
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``seamanip`` console script; returns the process exit code.
 
@@ -540,6 +549,8 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except ScenarioError as e:
         print(f"seamanip {args.command}: error: {e.format()}", file=sys.stderr)
+        if getattr(args, "json", False):  # machine output: the error as JSON on stdout too
+            print(json.dumps(_error_json(args.command, e)))
         return EXIT_USAGE
     except KeyboardInterrupt:
         print(f"seamanip {args.command}: interrupted", file=sys.stderr)
@@ -555,6 +566,8 @@ def main(argv: list[str] | None = None) -> int:
             return EXIT_INTERNAL
         err = output_error(e, None, "cannot access")
         print(f"seamanip {args.command}: error: {err.format()}", file=sys.stderr)
+        if getattr(args, "json", False):
+            print(json.dumps(_error_json(args.command, err)))
         return EXIT_USAGE
     except Exception:  # a bug, not a user error: say so, with the traceback to report
         print(f"seamanip {args.command}: internal error (please report):", file=sys.stderr)

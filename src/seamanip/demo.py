@@ -261,7 +261,8 @@ def _paper000_section(name: str, title: str, out: Path, quiet: bool) -> dict[str
         f"camera roll / trim: max |θ_TE| {r['max_abs_TE_roll_rad'] * deg:.3g} deg, "
         f"max |ψ_TE| {r['max_abs_TE_trim_rad'] * deg:.3g} deg",
         f"hull roll / trim: max {r['max_abs_PMP_roll_rad'] * deg:.3g} / "
-        f"{r['max_abs_PMP_trim_rad'] * deg:.3g} deg; depth change {r['PMP_depth_change_m']:.3f} m;"
+        f"{r['max_abs_PMP_trim_rad'] * deg:.3g} deg; depth change "
+        f"{r['depth_change_m']:+.3f} m (+ = deeper);"
         f" peak tether tension {r['max_tether_tension_N']:.1f} N",
         f"platform wrench on the hull: max |F| {r['max_abs_T_RMP_force_N']:.1f} N, "
         f"max |M| {r['max_abs_T_RMP_moment_Nm']:.1f} N m; q1 tracking error "

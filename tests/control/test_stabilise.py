@@ -127,4 +127,4 @@ def test_kind_runs_end_to_end_without_tether():
         s["locked"]["camera_error_rms_deg"] / s["stabilised"]["camera_error_rms_deg"])
     assert "camera_error_angle_locked" in r.dataset and r.dataset["time"].size == 21
     with pytest.raises(ValueError, match="macro"):
-        k.Config(simulation=k.Simulation(macro_step_s=0.02))
+        k.Config(simulation=k.Simulation(step_s=0.02))

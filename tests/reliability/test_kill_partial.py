@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parents[2]
 #: kind -> scenario text of a run long enough to be killed midway (a few seconds of CPU).
 RUNS = {
     "oscillator": 'kind = "oscillator"\n[forcing]\ntype = "random"\nseed = 3\n'
-                  "[integration]\nduration_s = 40.0\n",
+                  "[simulation]\nduration_s = 40.0\n",
     "rov_vehicle": (ROOT / "scenarios" / "rov_straight_run.toml").read_text().replace(
         "duration_s = 60.0", "duration_s = 30.0"),
 }

@@ -156,7 +156,8 @@ offset_rad = [0.0, 0.3, 0.3, 0.0]
 [simulation]
 method = "adaptive"
 duration_s = 0.5
-output_dt_s = 0.05
+[outputs]
+dt_s = 0.05
 """
     f = tmp_path / "urdf_arm.toml"
     f.write_text(text)
@@ -201,7 +202,8 @@ gear_ratio = 100.0
 [simulation]
 method = "adaptive"
 duration_s = 0.3
-output_dt_s = 0.1
+[outputs]
+dt_s = 0.1
 """
     f = tmp_path / "uuv.toml"
     f.write_text(text)

@@ -27,8 +27,9 @@ BASE = {
     "initial": {"x0_m": 0.1, "v0_m_s": 0.0},
     "forcing": {"type": "random", "amplitude_N": 1.0, "frequency_rad_s": 6.0, "phase_rad": 0.0,
                 "band_rad_s": [3.0, 9.0], "n_components": 8, "seed": 1},
-    "integration": {"method": "rk4", "dt_s": 0.001, "duration_s": 0.5, "output_every": 1,
-                    "rtol": 1e-9, "atol": 1e-12},
+    "simulation": {"method": "rk4", "step_s": 0.001, "duration_s": 0.5,
+                   "rtol": 1e-9, "atol": 1e-12},
+    "outputs": {"dt_s": 0.001, "figures": True, "csv": False},
 }
 TABLES = {k: set(v) for k, v in BASE.items() if isinstance(v, dict)}
 TOP_KEYS = {"kind", "extends", "include", "sweep", "description", *TABLES}
@@ -76,12 +77,12 @@ FIELDS = {
     "forcing.band_rad_s": band_bad,
     "forcing.n_components": posint_bad,
     "forcing.seed": seed_bad,
-    "integration.method": literal_bad({"rk4", "dop853", "rk45", "radau"}),
-    "integration.dt_s": st.one_of(positive_bad, st.floats(0.4, 100.0)),  # > rk4 stable step
-    "integration.duration_s": positive_bad,
-    "integration.output_every": posint_bad,
-    "integration.rtol": positive_bad,
-    "integration.atol": positive_bad,
+    "simulation.method": literal_bad({"rk4", "dop853", "rk45", "radau"}),
+    "simulation.step_s": st.one_of(positive_bad, st.floats(0.4, 100.0)),  # > rk4 stable step
+    "simulation.duration_s": positive_bad,
+    "simulation.rtol": positive_bad,
+    "simulation.atol": positive_bad,
+    "outputs.dt_s": positive_bad,
 }
 
 
@@ -274,12 +275,14 @@ CORPUS = {
                          ["initial.x0_m", "64 bits"]),
     "n_components_4.6e18": (OSC + "[forcing]\ntype = \"random\"\nn_components = "
                             "4600000000000000000\n", ["forcing.n_components", "--allow-large"]),
-    "output_dt_1e-9": ('kind = "rov_vehicle"\n[simulation]\noutput_dt_s = 1e-9\n',
-                       ["simulation.output_dt_s", "samples", "--allow-large"]),
-    "rk4_steps_1e-9": (OSC + "[integration]\ndt_s = 1e-9\nduration_s = 100.0\n",
-                       ["integration.dt_s"]),
-    "dt_10_duration_0.5": (OSC + '[integration]\nmethod = "dop853"\ndt_s = 10.0\n'
-                           "duration_s = 0.5\n", ["integration.dt_s", "duration_s = 0.5"]),
+    "output_dt_1e-9": ('kind = "rov_vehicle"\n[outputs]\ndt_s = 1e-9\n',
+                       ["outputs.dt_s", "samples", "--allow-large"]),
+    "rk4_steps_1e-9": (OSC + "[simulation]\nstep_s = 1e-9\nduration_s = 100.0\n",
+                       ["simulation.step_s"]),
+    "dt_10_duration_0.5": (OSC + '[simulation]\nmethod = "dop853"\nstep_s = 10.0\n'
+                           "duration_s = 0.5\n", ["simulation.step_s", "duration_s = 0.5"]),
+    "renamed_key": (OSC + "[integration]\ndt_s = 0.001\n",
+                    ["integration.dt_s", "renamed to simulation.step_s"]),
     "inertia_100_1_1": ('kind = "rov_vehicle"\n[vehicle]\ninertia_cg_kg_m2 = [100.0, 1.0, 1.0]\n',
                         ["vehicle.inertia_cg_kg_m2", "triangle inequality"]),
     "sweep_linspace_1e9": (OSC + '[sweep.grid]\n"system.mass_kg" = {linspace = [1.0, 2.0, '
@@ -334,7 +337,7 @@ def test_issue_corpus_refused_by_check_and_run(tmp_path, name):
 def test_allow_large_and_allow_outside_lift_their_bounds(tmp_path):
     big = tmp_path / "big.toml"
     big.write_text(OSC + "[forcing]\ntype = \"random\"\nn_components = 2000000\n"
-                   "[integration]\nduration_s = 0.01\n")
+                   "[simulation]\nduration_s = 0.01\n")
     assert call(["check", str(big)])[0] == 2
     assert call(["check", str(big), "--allow-large"])[0] == 0
     (tmp_path / "d").mkdir()

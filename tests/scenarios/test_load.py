@@ -51,7 +51,7 @@ def test_extends_chain_and_include_merge(tmp_path):
         damping_ratio = 0.1
     """)
     write(tmp_path, "sub/frag.toml", """
-        [integration]
+        [simulation]
         duration_s = 3.0
     """)
     top = write(tmp_path, "sub/top.toml", """
@@ -70,7 +70,7 @@ def test_extends_chain_and_include_merge(tmp_path):
     assert c.system.damping_ratio == 0.1  # mid overrides base
     assert c.forcing.type == "random"  # merged table keeps base keys
     assert c.forcing.band_rad_s == (4.0, 5.0)  # list replaced, not appended
-    assert c.integration.duration_s == 3.0  # from the include
+    assert c.simulation.duration_s == 3.0  # from the include
     assert [p.name for p in sc.sources] == ["top.toml", "mid.toml", "base.toml", "frag.toml"]
     assert "extends" not in sc.table and "include" not in sc.table
 
@@ -97,8 +97,8 @@ def test_extends_cycle_is_one_error(tmp_path):
         ('kind = "oscillator"\n[forcing]\nn_components = 2.5\n', "forcing.n_components", "integer"),
         ('kind = "oscillator"\n[forcing]\ntype = "white"\n', "forcing.type", "'harmonic'"),
         ('kind = "oscillator"\n[forcing]\nband_rad_s = [5.0, 1.0]\n', "forcing.band_rad_s", "low < high"),
-        ('kind = "oscillator"\n[integration]\ndt_s = 0.5\n', "integration.dt_s", "dt_s <="),
-        ('kind = "oscillator"\n[integration]\nduration_s = nan\n', "integration.duration_s", "number"),
+        ('kind = "oscillator"\n[simulation]\nstep_s = 0.5\n', "simulation.step_s", "step_s <="),
+        ('kind = "oscillator"\n[simulation]\nduration_s = nan\n', "simulation.duration_s", "number"),
         ('kind = "oscillator"\nsystem = "nope"\n', "system", "lightly_damped_1Hz"),
         ('kind = "oscillator"\ndescription = 3\n', "description", "string"),
     ],
@@ -116,7 +116,7 @@ def test_error_names_field_value_and_allowed(tmp_path, text, field, allowed_part
 
 
 def test_unknown_key_did_you_mean(tmp_path):
-    f = write(tmp_path, "bad.toml", 'kind = "oscillator"\n[integration]\nduraton_s = 1\n')
+    f = write(tmp_path, "bad.toml", 'kind = "oscillator"\n[simulation]\nduraton_s = 1\n')
     with pytest.raises(ScenarioError) as e:
         load_scenario(f)
     assert "did you mean 'duration_s'" in e.value.message

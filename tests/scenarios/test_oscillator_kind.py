@@ -16,7 +16,7 @@ def cfg(zeta=0.05, forcing="none", **kw):
         "initial": {"x0_m": 0.1, "v0_m_s": -0.3},
         "forcing": {"type": forcing, "amplitude_N": 1.5, "frequency_rad_s": 3.0,
                     "phase_rad": 0.4, "band_rad_s": [2.0, 8.0], "n_components": 16, "seed": 3},
-        "integration": {"dt_s": 1e-3, "duration_s": 4.0, **kw},
+        "simulation": {"step_s": 1e-3, "duration_s": 4.0, **kw},
     })
 
 
@@ -91,7 +91,7 @@ def test_random_forcing_has_requested_variance_and_is_seeded():
 def test_rk4_convergence_order():
     errs = []
     for dt in (4e-3, 2e-3):
-        r = osc.run(cfg(0.3, "harmonic", dt_s=dt), RunContext())
+        r = osc.run(cfg(0.3, "harmonic", step_s=dt), RunContext())
         errs.append(r.summary["max_abs_error_m"])
     order = np.log2(errs[0] / errs[1])
     assert 3.8 < order < 4.2

@@ -28,7 +28,7 @@ SHORT = """\
 kind = "oscillator"
 [forcing]
 type = "harmonic"
-[integration]
+[simulation]
 duration_s = 1.0
 """
 LONG = SHORT.replace("duration_s = 1.0", "duration_s = 400.0")
@@ -315,12 +315,12 @@ def test_simulation_failed_names_field_and_keeps_partial(tmp_path, scen, monkeyp
         res = real_run(cfg, ctx)
         part = res.dataset.isel(time=slice(0, 300))
         raise SimulationError("state became non-finite at t = 0.3 s (oscillator x)",
-                               field="integration.dt_s", value=cfg.integration.dt_s,
+                               field="simulation.step_s", value=cfg.simulation.step_s,
                                allowed="dt_s <= 0.5 s", partial=lambda: part, time_s=0.3)
 
     monkeypatch.setattr(oscillator, "run", run)
     rc, so, se = call(["run", str(scen), "--out", str(tmp_path / "o")])
-    one_line_error(rc, se, str(scen), "integration.dt_s", "non-finite at t = 0.3 s",
+    one_line_error(rc, se, str(scen), "simulation.step_s", "non-finite at t = 0.3 s",
                    "got 0.001", "o.partial")
     ds = read_netcdf(tmp_path / "o.partial" / "results.nc")
     assert ds.sizes["time"] == 300 and ds.attrs["complete"] == 0

@@ -36,9 +36,9 @@ def test_bad_values_are_rejected():
         kind.Config(commands={"u_pmp": (1.5, 0.0, 0.0)})
     assert e.value.errors()[0]["ctx"]["field"] == "u_pmp[0]"
     with pytest.raises(ValidationError) as e:
-        kind.Config(simulation={"method": "multirate", "macro_step_s": 0.05, "output_dt_s": 0.1})
+        kind.Config(simulation={"method": "multirate", "step_s": 0.05}, outputs={"dt_s": 0.1})
     ctx = e.value.errors()[0]["ctx"]
-    assert ctx["field"] == "simulation.macro_step_s" and ctx["value"] == 0.05
+    assert ctx["field"] == "simulation.step_s" and ctx["value"] == 0.05
 
 
 def test_winch_drum_mode_bounds_the_macro_step():
@@ -47,11 +47,11 @@ def test_winch_drum_mode_bounds_the_macro_step():
     from pydantic import ValidationError
 
     tether = {"enabled": True, "winch": True}
-    sim = {"method": "multirate", "macro_step_s": 0.0125, "output_dt_s": 0.1}
+    sim = {"method": "multirate", "step_s": 0.0125}
     with pytest.raises(ValidationError) as e:
         kind.Config(tether=tether, simulation=sim)
     ctx = e.value.errors()[0]["ctx"]
-    assert ctx["field"] == "simulation.macro_step_s" and ctx["value"] == 0.0125
+    assert ctx["field"] == "simulation.step_s" and ctx["value"] == 0.0125
     cfg = kind.Config(tether=tether, simulation={**sim, "winch_subcycle": True})
     assert cfg.simulation.winch_subcycle
     with pytest.raises(ValidationError) as e:
@@ -60,7 +60,7 @@ def test_winch_drum_mode_bounds_the_macro_step():
 
 
 def test_run_case1_short():
-    cfg = kind.Config(simulation={"duration_s": 2.0, "output_dt_s": 0.1})
+    cfg = kind.Config(simulation={"duration_s": 2.0}, outputs={"dt_s": 0.1})
     res = kind.run(cfg, RunContext())
     ds = res.dataset
     for name in ("P_PMP", "P_TE", "H_PMP", "H_TE", "Omega_PMP", "Omega_TE", "q_RMP",
@@ -71,7 +71,7 @@ def test_run_case1_short():
     assert ds["T_RMP_F"].attrs["units"] == "N" and ds["T_RMP_M"].attrs["units"] == "N m"
     # the lock carries roll and trim moments (paper BCS: about X and Z)
     assert float(abs(ds["lock_wrench_M"]).max()) > 1.0
-    assert set(res.figures) == {"fig4", "fig4c", "fig6"}
+    assert set(res.figures) == {"fig4", "fig4c", "motion"}  # case 1; fig6 is case 2's
     s = res.summary
     assert s["max_abs_TE_roll_rad"] < 1e-6 and s["max_abs_TE_trim_rad"] < 1e-6
     assert s["TE_vertical_offset_range_m"] < 1e-6

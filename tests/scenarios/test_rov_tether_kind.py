@@ -21,9 +21,9 @@ def result():
     assert kind_module(cfg.kind) is k
     # the file's case, shortened and with 10 segments to fit the test budget
     small = cfg.model_copy(update={
-        "tether": cfg.tether.model_copy(update={"n_segments": 10}),
-        "simulation": cfg.simulation.model_copy(update={"duration_s": 3.0,
-                                                        "output_dt_s": 0.1}),
+        "tether": cfg.tether.model_copy(update={"segments": 10}),
+        "simulation": cfg.simulation.model_copy(update={"duration_s": 3.0}),
+        "outputs": cfg.outputs.model_copy(update={"dt_s": 0.1}),
     })
     return small, k.run(small, RunContext())
 
@@ -88,10 +88,10 @@ def test_validation_names_the_field():
 
 def _short(cfg, H, payout):
     return cfg.model_copy(update={
-        "tether": cfg.tether.model_copy(update={"n_segments": 10}),
+        "tether": cfg.tether.model_copy(update={"segments": 10}),
         "winch": cfg.winch.model_copy(update={"payout_m": payout}),
-        "simulation": cfg.simulation.model_copy(update={"duration_s": 3.0, "output_dt_s": 0.1,
-                                                        "coupling_dt_s": H})})
+        "outputs": cfg.outputs.model_copy(update={"dt_s": 0.1}),
+        "simulation": cfg.simulation.model_copy(update={"duration_s": 3.0, "step_s": H})})
 
 
 def _rms_rel(a, b):

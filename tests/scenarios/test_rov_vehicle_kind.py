@@ -7,7 +7,7 @@ import pytest
 
 from seamanip.scenarios.base import RunContext
 from seamanip.scenarios.kinds import rov_vehicle as k
-from seamanip.scenarios.load import load_scenario
+from seamanip.scenarios.load import ScenarioError, load_scenario
 from seamanip.sim.results import cf_problems
 
 SCEN = Path(__file__).resolve().parents[2] / "scenarios" / "rov_straight_run.toml"
@@ -76,6 +76,7 @@ USER_VEHICLE = """
 kind = "rov_vehicle"
 [vehicle]
 catalogue = "paper000"
+locked_dofs = []
 mass_kg = 50.0
 volume_m3 = 0.04878
 r_g_m = [0.0, 0.0, 0.02]
@@ -104,7 +105,6 @@ diameter_m = 0.1
 u = [0.5, -0.5]
 [simulation]
 duration_s = 20.0
-locked_dofs = []
 """
 
 
@@ -124,3 +124,54 @@ def test_user_defined_vehicle_from_toml(tmp_path):
     bad.write_text(USER_VEHICLE.replace('name = "stbd"', 'name = "port"'))
     with pytest.raises(Exception, match="thruster names repeat"):
         load_scenario(bad)
+
+
+BLUEROV2_FORWARD = """
+kind = "rov_vehicle"
+[vehicle]
+catalogue = "bluerov2_heavy"
+locked_dofs = []
+[initial]
+position_ned_m = [0.0, 0.0, 10.0]
+rpy_deg = [0.0, 0.0, 45.0]
+[control]
+u = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+[autopilot]
+enabled = true
+surge_force_N = 20.0
+[simulation]
+duration_s = 8.0
+method = "rk4"
+step_s = 0.0025
+"""
+
+
+def test_bluerov2_forward_under_the_heading_depth_autopilot(tmp_path):
+    """20 N forward on the free BlueROV2 Heavy: level (< 10 deg), heading held (< 2 deg).
+
+    The autopilot is the assembly kind's (control.autopilots.heading_depth_autopilot): its
+    heading and depth set-points default to the start; the same 8 thrusters' signals.
+    """
+    f = tmp_path / "blue.toml"
+    f.write_text(BLUEROV2_FORWARD)
+    cfg = load_scenario(f).config
+    r = k.run(cfg, RunContext())
+    s = r.summary
+    assert r.complete and s["final_surge_m_s"] > 0.15  # it goes forward
+    assert s["max_abs_roll_deg"] < 10.0 and s["max_abs_pitch_deg"] < 10.0
+    assert s["autopilot_heading_error_last_5s_deg"] < 2.0
+    assert s["autopilot_depth_error_last_5s_m"] < 0.1
+    u = r.dataset["thruster_signal"].values
+    assert np.ptp(u, axis=0).max() > 0.01  # the autopilot wrote the signals
+    assert np.all(np.abs(u) <= 1.0)
+
+
+def test_autopilot_needs_fixed_steps(tmp_path):
+    f = tmp_path / "bad.toml"
+    f.write_text(BLUEROV2_FORWARD.replace('method = "rk4"', 'method = "lsoda"'))
+    with pytest.raises(ScenarioError, match=r"simulation\.method.*rk4"):
+        load_scenario(f)
+    g = tmp_path / "bad2.toml"
+    g.write_text(BLUEROV2_FORWARD.replace("step_s = 0.0025", "step_s = 0.003"))
+    with pytest.raises(ScenarioError, match=r"autopilot\.rate_hz|outputs\.dt_s"):
+        load_scenario(g)

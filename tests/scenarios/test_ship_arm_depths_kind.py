@@ -21,10 +21,17 @@ FIGURES = ("fig6_joint_trajectories", "fig7_ship_motions", "fig8_azimuth_terms",
 
 @pytest.fixture(scope="module")
 def outdir(tmp_path_factory):
+    import dataclasses
+
+    from seamanip.scenarios.load import set_path, validate_table
+
     out = tmp_path_factory.mktemp("ship_arm") / "run"
+    sc = load_scenario(SCENARIO)  # 3 sea realisations for the statistics (the file: 5)
+    table = set_path(dict(sc.table), "sea.statistics_seeds", 3)
+    sc = dataclasses.replace(sc, table=table, config=validate_table(table, SCENARIO)[1])
     with warnings.catch_warnings():
         warnings.simplefilter("error", CFWarning)
-        oc = run_to_directory(load_scenario(SCENARIO), out)
+        oc = run_to_directory(sc, out)
     assert oc.complete and not oc.interrupted
     return out
 
@@ -74,6 +81,25 @@ def test_summary_is_table7(outdir):
         assert Path(st["databases"][c]).parent.name == "data"
 
 
+def test_peak_statistics_over_seeds(outdir):
+    """Mean and spread of the peaks over 3 realisations; the first is the study's own."""
+    s = json.loads((outdir / "summary.json").read_text())["results"]
+    assert s["seed_statistics_seeds"] == [20240601, 20240602, 20240603]
+    for c in ("shallow", "intermediate", "deep"):
+        for jn in sas.JOINTS:
+            st = s["seed_statistics"][c][jn]
+            p = np.array(s["seed_statistics_peaks_Nm"][c][jn])
+            assert st["n_seeds"] == 3 == p.size
+            assert p[0] == pytest.approx(s[c][jn]["max_abs_torque_Nm"], rel=1e-12)
+            assert st["peak_mean_Nm"] == pytest.approx(p.mean(), rel=1e-12)
+            assert st["peak_std_Nm"] == pytest.approx(p.std(ddof=1), rel=1e-12)
+            assert st["peak_min_Nm"] <= st["peak_mean_Nm"] <= st["peak_max_Nm"]
+            assert 0 <= st["peaks_in_first_second"] <= 3
+            assert 0.0 <= st["paper_exceedance_fraction"] <= 1.0
+            # other seeds give other peaks: the statistic is not one realisation's
+            assert st["peak_std_Nm"] > 0.0
+
+
 def test_quick_run_matches_full_run(outdir):
     # quick: 200 s lead-in instead of 400 s; the start-up transients are gone by then
     full = read_netcdf(outdir / "results.nc")
@@ -105,8 +131,8 @@ def _table(**changes):
 
 @pytest.mark.parametrize("changes, field", [
     ({"arm.elevation_deg": [0.0, 75.0]}, "elevation_deg"),
-    ({"simulation.lead_in_s": 50.0}, "lead_in_s"),
-    ({"simulation.lead_in_s": 400.02}, "lead_in_s"),
+    ({"sea.lead_in_s": 50.0}, "lead_in_s"),
+    ({"sea.lead_in_s": 400.02}, "lead_in_s"),
     ({"cases0.name": "undisturbed"}, "name"),
     ({"cases0.name": "deep"}, "cases"),
     ({"sea.heading_deg": 400.0}, "heading_deg"),

@@ -20,7 +20,7 @@ def test_worked_kind_runs_and_holds_its_heading():
     exec(compile(code, str(DOC), "exec"), mod.__dict__)
     from seamanip.scenarios.base import RunContext
 
-    cfg = mod.Config(duration_s=40.0)
+    cfg = mod.Config(simulation={"duration_s": 40.0})
     res = mod.run(cfg, RunContext())
     assert res.complete
     assert abs(res.summary["final_heading_error_deg"]) < 2.0

@@ -49,8 +49,27 @@ def test_csv_export(tmp_path):
     files = write_csv(ds(), tmp_path)
     assert [f.name for f in files] == ["results.csv"]
     df = pd.read_csv(files[0], float_precision="round_trip")
-    assert list(df.columns) == ["time_s", "x_m", "tau_Nm[j1]", "tau_Nm[j2]"]
-    np.testing.assert_array_equal(df["tau_Nm[j2]"].values, 2 * np.linspace(0, 1, 11))
+    assert list(df.columns) == ["time (s)", "x (m)", "tau[j1] (N m)", "tau[j2] (N m)"]
+    np.testing.assert_array_equal(df["tau[j2] (N m)"].values, 2 * np.linspace(0, 1, 11))
+    # shortest round-trip decimals: 0.1 is written as 0.1, not 0.10000000000000001
+    text = files[0].read_text()
+    assert "0.10000000000000001" not in text and "\n0.1," in text
+    np.testing.assert_array_equal(df["x (m)"].values, np.sin(np.linspace(0, 1, 11)))
+
+
+def test_csv_units_per_label_and_long_format(tmp_path):
+    t = np.linspace(0, 1, 3)
+    d = time_series_dataset(
+        t, {"nu": (np.ones((3, 6)), "m s-1 | rad s-1", "body velocity", ("time", "dof")),
+            "nodes": (np.zeros((3, 2, 3)), "m", "node positions", ("time", "node", "axis"))},
+        coords={"dof": (np.array(["surge", "sway", "heave", "roll", "pitch", "yaw"]), "1",
+                        "DOF"),
+                "node": (np.arange(2), "1", "node"), "axis": (np.array(list("xyz")), "1", "")})
+    files = write_csv(d, tmp_path)
+    head = pd.read_csv(tmp_path / "results.csv").columns.tolist()
+    assert head[:2] == ["time (s)", "nu[surge] (m s-1)"] and head[-1] == "nu[yaw] (rad s-1)"
+    assert "nodes (m)" in pd.read_csv(files[1]).columns
+
 
 
 @pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])

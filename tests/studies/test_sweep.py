@@ -23,7 +23,7 @@ damping_ratio = 0.05
 [forcing]
 type = "random"
 n_components = 16
-[integration]
+[simulation]
 duration_s = {duration}
 
 [sweep.grid]
@@ -199,7 +199,7 @@ def test_killed_sweep_process_resumes_only_missing_cases(tmp_path, cluster):
 
 
 def test_different_base_scenario_refused_without_force(tmp_path, cluster):
-    sc = scenario(tmp_path, text='kind = "oscillator"\n[integration]\nduration_s = 0.2\n'
+    sc = scenario(tmp_path, text='kind = "oscillator"\n[simulation]\nduration_s = 0.2\n'
                   '[sweep.grid]\n"initial.x0_m" = [0.1, 0.2]\n')
     out = tmp_path / "o"
     run_sweep(plan_sweep(sc), out, scheduler=cluster)

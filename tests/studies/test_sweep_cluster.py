@@ -14,7 +14,7 @@ pytest.importorskip("dask_jobqueue", reason="the [cluster] extra (in [test]) is 
 
 BASE = """\
 kind = "oscillator"
-[integration]
+[simulation]
 duration_s = 0.2
 [sweep.grid]
 "initial.x0_m" = [0.1, 0.2, 0.3]

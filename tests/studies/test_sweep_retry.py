@@ -21,7 +21,7 @@ from seamanip.studies.sweep import plan_sweep, recorded_failures, run_case, run_
 ROOT = Path(__file__).resolve().parents[2]
 # scenarios/oscillator_random.toml (4 damping ratios x 4 forcing seeds) at a reduced duration
 REDUCED = f'extends = "{ROOT / "scenarios" / "oscillator_random.toml"}"\n' \
-          "[integration]\nduration_s = 0.5\n"
+          "[simulation]\nduration_s = 0.5\n"
 
 
 @pytest.fixture(scope="module")
@@ -156,7 +156,7 @@ def test_real_scheduler_two_workers_one_sigkilled(tmp_path, local):
 
 def test_time_series_of_cases_with_different_time_axes(tmp_path, local):
     f = tmp_path / "d.toml"
-    f.write_text('kind = "oscillator"\n[sweep.grid]\n"integration.duration_s" = [0.1, 0.2]\n')
+    f.write_text('kind = "oscillator"\n[sweep.grid]\n"simulation.duration_s" = [0.1, 0.2]\n')
     plan = plan_sweep(load_scenario(f))
     out = tmp_path / "o"
     run_sweep(plan, out, scheduler=local, time_series=True)
@@ -167,4 +167,4 @@ def test_time_series_of_cases_with_different_time_axes(tmp_path, local):
     np.testing.assert_array_equal(ts["x"].values[0, :101], short["x"].values)
     assert np.isnan(ts["x"].values[0, 101:]).all()
     np.testing.assert_array_equal(ts["x"].values[1], long["x"].values)
-    np.testing.assert_array_equal(ts["integration.duration_s"].values, [0.1, 0.2])
+    np.testing.assert_array_equal(ts["simulation.duration_s"].values, [0.1, 0.2])

@@ -22,7 +22,7 @@ kind = "oscillator"
 [forcing]
 type = "random"
 n_components = 16
-[integration]
+[simulation]
 duration_s = 2.0
 [sweep.grid]
 "initial.x0_m" = {{ linspace = [0.0, 1.0, {n}] }}

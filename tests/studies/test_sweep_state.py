@@ -12,7 +12,7 @@ from seamanip.studies.sweep import plan_sweep, run_sweep
 
 TEXT = """\
 kind = "oscillator"
-[integration]
+[simulation]
 duration_s = 0.2
 [sweep.grid]
 "initial.x0_m" = [0.1, 0.2, 0.3]

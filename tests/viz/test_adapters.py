@@ -31,15 +31,16 @@ def runs(tmp_path_factory) -> dict[str, Path]:
     tmp = tmp_path_factory.mktemp("kinds")
     return {
         "rov_camera": run_kind(tmp, "rov_camera_pan",
-                               "[simulation]\nduration_s = 0.3\noutput_dt_s = 0.1\n"
-                               "[initial]\nheading_deg = 30.0\n", view=True),
+                               "[simulation]\nduration_s = 0.3\n[outputs]\ndt_s = 0.1\n"
+                               "[initial]\nrpy_deg = [0.0, 0.0, 30.0]\n", view=True),
         "rov_tether_payout": run_kind(tmp, "rov_tether_payout",
-                                      "[simulation]\nduration_s = 0.2\noutput_dt_s = 0.1\n"
-                                      "[tether]\nn_segments = 10\n[initial]\nyaw_deg = 40.0\n"),
+                                      "[simulation]\nduration_s = 0.2\n[outputs]\ndt_s = 0.1\n"
+                                      "[tether]\nsegments = 10\n[initial]\n"
+                                      "rpy_deg = [0.0, 0.0, 40.0]\n"),
         "ship_arm_depths": run_kind(
             tmp, "ship_arm_depths",
-            "[sea]\nn_components = 40\n[ship]\nmemory_time_s = 10.0\n[simulation]\nlead_in_s = 12.0\nquick_lead_in_s = 12.0\n"
-            "ramp_s = 5.0\n[arm]\ntrajectory_duration_s = 2.0\n"),
+            "[sea]\nn_components = 40\nlead_in_s = 12.0\nquick_lead_in_s = 12.0\nramp_s = 5.0\n"
+            "[ship]\nmemory_time_s = 10.0\n[simulation]\nduration_s = 2.0\n"),
     }
 
 

@@ -67,6 +67,7 @@ __all__ = [
     "ReferenceModel",
     "AxisLoop",
     "Autopilot",
+    "heading_depth_autopilot",
     "rov_plant",
     "paper000_autopilot_model",
     "step_metrics",
@@ -635,6 +636,63 @@ class Autopilot:
 
 
 # --------------------------------------------------------------------------- plants
+def heading_depth_autopilot(
+    rov: rv.ROV, rho: float, heading_deg: float, depth_m: float, *,
+    surge_force_N: float = 0.0, rate_hz: float = 20.0, bandwidth_rad_s: float = 0.6,
+    attitude_bandwidth_rad_s: float | None = None, name: str = "autopilot",
+) -> Autopilot:
+    """The heading and depth autopilot of the scenario kinds (assembly, rov_vehicle).
+
+    Depth (NED down) and heading loops with PID gains placed at ``bandwidth_rad_s``
+    (:func:`pid_from_poles`, critically damped, integral time ten periods) on the hull's
+    heave and yaw masses (rigid + added), smoothed set-points (reference models at half the
+    bandwidth); a vehicle with at least six thrusters (enough vertical ones, as the
+    BlueROV2 Heavy) also holds roll and pitch level. ``surge_force_N`` is an open-loop
+    surge force added to the demand.
+
+    Parameters
+    ----------
+    rov : ROV
+        The vehicle.
+    rho : float
+        Water density of the weight/buoyancy feed-forward [kg/m^3].
+    heading_deg : float
+        Heading set-point [deg] (NED yaw).
+    depth_m : float
+        Depth set-point [m] (positive down).
+    surge_force_N : float
+        Open-loop surge force [N].
+    rate_hz : float
+        Sampling rate [Hz].
+    bandwidth_rad_s : float
+        Loop bandwidth [rad/s].
+    attitude_bandwidth_rad_s : float, optional
+        Bandwidth of the roll and pitch loops [rad/s] (default: ``bandwidth_rad_s``). The
+        weight/buoyancy feed-forward cancels the hydrostatic restoring moments, so these
+        loops alone hold the hull level against the moments of the thrust and the flow.
+    name : str
+        Controller name.
+
+    Returns
+    -------
+    Autopilot
+    """
+    M = rov.M
+    w = float(bandwidth_rad_s)
+    loops = [AxisLoop("down", float(depth_m), pid_from_poles(M[2, 2], w), ref_omega=w / 2,
+                      mass=M[2, 2]),
+             AxisLoop("heading", float(np.deg2rad(heading_deg)), pid_from_poles(M[5, 5], w),
+                      ref_omega=w / 2, mass=M[5, 5])]
+    dofs: tuple[str, ...] = ("surge", "heave", "yaw")
+    if len(rov.thrusters) >= 6:  # enough vertical thrusters to hold roll and pitch level too
+        wa = w if attitude_bandwidth_rad_s is None else float(attitude_bandwidth_rad_s)
+        loops += [AxisLoop(a, 0.0, pid_from_poles(M[k, k], wa)) for a, k in (("roll", 3),
+                                                                              ("pitch", 4))]
+        dofs = ("surge", "heave", "roll", "pitch", "yaw")
+    bias = {"surge": float(surge_force_N)} if surge_force_N else {}
+    return Autopilot(rov, rho, loops, dofs, rate_hz=rate_hz, tau_bias=bias, name=name)
+
+
 def rov_plant(model: rv.RovModel, disturbance: Callable[[float, Array], rv.RovInputs] | None
               = None) -> Plant:
     """Vehicle as a :class:`Plant` with the thruster commands ``u`` in [-1, 1].

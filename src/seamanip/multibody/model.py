@@ -463,6 +463,48 @@ def make_link(
     return Link(float(mass), np.asarray(com, float), np.asarray(inertia, float), added_mass, name)
 
 
+def with_point_mass(link: Link, mass: float, position: ArrayLike, name: str = "") -> Link:
+    """The link with a point mass (a payload) rigidly fixed to it.
+
+    The combined body's mass, centre of mass and inertia about that centre follow from the
+    parallel-axis theorem: ``m = m_l + m_p``, ``c = (m_l c_l + m_p p) / m``,
+    ``I = I_l + m_l (|d_l|^2 1 - d_l d_l^T) + m_p (|d_p|^2 1 - d_p d_p^T)`` with
+    ``d_l = c_l - c``, ``d_p = p - c``. The link's added mass (if any) is kept; the payload
+    adds none (a point has no displaced volume to accelerate).
+
+    Parameters
+    ----------
+    link : Link
+        The link.
+    mass : float
+        Payload mass [kg], >= 0 (0 returns the link unchanged).
+    position : array_like, shape (3,)
+        Payload position in the link frame [m].
+    name : str
+        Label of the result (default: the link's).
+
+    Returns
+    -------
+    Link
+    """
+    m_p = float(mass)
+    p = np.asarray(position, float).reshape(3)
+    if not (np.isfinite(m_p) and m_p >= 0.0) or not np.all(np.isfinite(p)):
+        raise ValueError(f"with_point_mass: mass = {mass!r}, position = {position!r}; need a "
+                         "finite mass >= 0 and a finite position")
+    if m_p == 0.0:
+        return link
+    m_l, c_l = float(link.mass), np.asarray(link.com, float)
+    m = m_l + m_p
+    c = (m_l * c_l + m_p * p) / m
+
+    def shift(mm: float, d: np.ndarray) -> np.ndarray:
+        return mm * (float(d @ d) * np.eye(3) - np.outer(d, d))
+
+    inertia = np.asarray(link.inertia, float) + shift(m_l, c_l - c) + shift(m_p, p - c)
+    return Link(m, c, inertia, link.added_mass, name or link.name)
+
+
 def dh_chain(
     rows: Sequence[Mapping[str, object] | Sequence[float]],
     links: Sequence[Link],

@@ -4,8 +4,9 @@ Two kinds of rule, both applied by ``seamanip check`` exactly as by ``run`` and 
 (before anything is computed):
 
 **Consistency (always).** :func:`check_steps`: in every section that has a
-``duration_s``, a time step (``dt_s``, ``output_dt_s``, ``macro_step_s``,
-``coupling_dt_s``) larger than the duration is refused, naming the step field: a kind that
+``duration_s``, a time step (``step_s``, ``dt_s``, ``output_dt_s``, ``macro_step_s``,
+``coupling_dt_s``) larger than the duration is refused, naming the step field, and so is
+an output interval ``outputs.dt_s`` longer than ``simulation.duration_s``: a kind that
 rounds ``duration / dt`` up to one step would otherwise simulate ``dt_s = 10`` s when
 ``duration_s = 0.5`` was asked for. The rule is
 :func:`seamanip.scenarios.schema.step_within_duration`, which kinds should also call from
@@ -26,7 +27,8 @@ in :func:`seamanip.studies.sweep.plan_sweep`:
 bound                  value and meaning
 =====================  ===================================================================
 :data:`MAX_SAMPLES`    10 000 000 samples per time series (``duration_s`` over the output
-                       step: ``output_dt_s``, else ``dt_s`` x ``output_every``); 80 MB per
+                       step: ``outputs.dt_s``, ``output_dt_s``, else ``dt_s`` x
+                       ``output_every``); 80 MB per
                        recorded quantity in float64
 :data:`MAX_COUNT`      1 000 000 for any integer parameter other than a seed (numbers of
                        wave components, tether segments, output decimation...)
@@ -58,7 +60,7 @@ MAX_COUNT = 1_000_000
 MAX_CASES = 10_000
 
 #: Field names read as time steps of the section they are in.
-STEP_FIELDS = ("dt_s", "output_dt_s", "macro_step_s", "coupling_dt_s")
+STEP_FIELDS = ("dt_s", "step_s", "output_dt_s", "macro_step_s", "coupling_dt_s")
 
 _LIFT = "or --allow-large to lift this bound"
 
@@ -133,6 +135,26 @@ def check_steps(cfg: BaseModel, file: str | Path | None, prefix: str = "") -> No
             if problem is not None:
                 raise ScenarioError(problem[0], file=file, field=_join(prefix, path, name),
                                     value=step, allowed=problem[1])
+    shared = _shared_output(cfg)
+    if shared is not None:
+        step, duration = shared
+        problem = step_within_duration(step, duration)
+        if problem is not None:
+            raise ScenarioError(problem[0], file=file, field=_join(prefix, "", "outputs.dt_s"),
+                                value=step, allowed=problem[1])
+
+
+def _shared_output(cfg: BaseModel) -> tuple[float, float] | None:
+    """``(outputs.dt_s, simulation.duration_s)`` of a config with both sections, or None."""
+    out, sim = getattr(cfg, "outputs", None), getattr(cfg, "simulation", None)
+    if not isinstance(out, BaseModel) or not isinstance(sim, BaseModel):
+        return None
+    step, duration = _num(out, "dt_s"), _num(sim, "duration_s")
+    if step is None:  # an output interval left to default to the step
+        step = _num(sim, "step_s")
+    if step is None or duration is None:
+        return None
+    return step, duration
 
 
 def check_inertias(cfg: BaseModel, file: str | Path | None, prefix: str = "") -> None:
@@ -216,6 +238,14 @@ def check_resources(cfg: BaseModel, file: str | Path | None, *, allow_large: boo
     """
     if allow_large:
         return
+    shared = _shared_output(cfg)
+    if shared is not None and shared[0] > 0 and shared[1] / shared[0] > MAX_SAMPLES:
+        n = shared[1] / shared[0]
+        raise ScenarioError(
+            f"{n:.3g} output samples per time series ({8 * n / 2**30:.3g} GiB per "
+            "recorded quantity)", file=file, field=_join(prefix, "", "outputs.dt_s"),
+            value=shared[0],
+            allowed=f"at most {MAX_SAMPLES} samples (duration_s / output step), {_LIFT}")
     for path, m in sections(cfg):
         for name in type(m).model_fields:
             v: Any = getattr(m, name, None)

@@ -32,9 +32,10 @@ stay finite). Resource bounds that a user may lift (``--allow-large``) live in
     Free text recorded in the results (unless the kind's Config declares it itself).
 
 Everything else is validated by the kind's ``Config`` (pydantic). Any problem -- missing or
-unreadable file, TOML syntax, unknown kind, unknown key, wrong type, value out of range,
-bad catalogue name -- raises one :class:`ScenarioError` naming the file, the field path,
-the bad value and what is allowed.
+unreadable file, TOML syntax, unknown kind, unknown key, a key renamed (the kind's
+``RENAMED``, :mod:`seamanip.scenarios.vocabulary`: the old and the new key named), wrong
+type, value out of range, bad catalogue name -- raises one :class:`ScenarioError` naming
+the file, the field path, the bad value and what is allowed.
 """
 
 from __future__ import annotations
@@ -852,6 +853,11 @@ def validate_table(
     check_values(table, file, prefix)
     kind, module = kind_of(table, file)
     data = config_table(table, module)
+    from seamanip.scenarios.vocabulary import check_renamed, translate_renamed
+
+    check_renamed(data, getattr(module, "RENAMED", {}), file, prefix)
+    if getattr(module, "RENAMED_ACCEPTED", None):
+        data = translate_renamed(data, module.RENAMED_ACCEPTED)
     try:
         cfg = module.Config.model_validate(data)
     except ValidationError as e:

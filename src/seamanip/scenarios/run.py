@@ -300,7 +300,9 @@ def execute(
         Placed into the context.
     figures : bool
         If the kind returned no figures, call its ``plot(dataset)``, or draw the generic
-        time-series figure if it has none.
+        time-series figure if it has none. A scenario's ``outputs.figures = false`` turns
+        figures off (and ``outputs.csv = true`` adds the CSV export in
+        :func:`run_to_directory`).
 
     Returns
     -------
@@ -321,6 +323,10 @@ def execute(
     if not isinstance(result, RunResult):
         raise TypeError(f"kind {scenario.kind!r}: run() must return a RunResult")
     result.loop_runs = list(ctx.loop_runs)
+    outputs = getattr(scenario.config, "outputs", None)
+    if outputs is not None and not getattr(outputs, "figures", True):
+        figures = False
+        result.figures = {}
     if figures and not result.figures:
         if hasattr(scenario.module, "plot"):
             result.figures = dict(scenario.module.plot(result.dataset) or {})
@@ -569,6 +575,7 @@ def _run_locked(
     if timing:
         summary["run_loop"] = timing
     try:
+        csv = csv or bool(getattr(getattr(scenario.config, "outputs", None), "csv", False))
         write_directory(tmp, ds, summary, result.figures, csv)
         replace_directory(tmp, real)
     except OSError as e:

@@ -353,13 +353,36 @@ def read_netcdf(path: str | Path) -> xr.Dataset:
         return ds.load()
 
 
+def _label_units(units: str, n: int) -> list[str]:
+    """Units of each of ``n`` labels from a variable's ``units``.
+
+    ``"m s-1 | rad s-1"`` over 6 DOFs: the first 3 labels in m s-1, the last 3 in rad s-1.
+    """
+    parts = [p.strip() for p in str(units).split("|")]
+    if len(parts) > 1 and n % len(parts) == 0:
+        k = n // len(parts)
+        return [parts[i // k] for i in range(n)]
+    return [str(units).strip()] * n
+
+
+def _header(name: str, units: str, label: Any = None) -> str:
+    lab = "" if label is None else f"[{label}]"
+    u = units.strip()
+    return f"{name}{lab} ({u})" if u and u != "1" else f"{name}{lab}"
+
+
 def write_csv(ds: xr.Dataset, directory: str | Path, stem: str = "results") -> list[Path]:
     """Export the variables of ``ds`` as CSV, one file per set of dimensions.
 
-    Variables over ``time`` only go to ``<stem>.csv`` (columns ``time_s`` then
-    ``<name>_<units>``); variables over ``time`` and one more dimension are flattened into
-    columns ``<name>[<label>]``; variables over other dimensions go to
-    ``<stem>_<dims>.csv`` in long format. Scalars go to ``<stem>_scalars.csv``.
+    Variables over ``time`` only go to ``<stem>.csv`` (columns ``time (s)`` then
+    ``name (units)``); variables over ``time`` and one more dimension are flattened into
+    columns ``name[label] (units)`` (the label from the dimension's coordinate, e.g.
+    ``nu[surge] (m s-1)``, ``rpy[yaw] (rad)``; a ``units`` of ``"m s-1 | rad s-1"``
+    gives the first labels the first unit, the others the second); variables over other
+    dimensions go to ``<stem>_<dims>.csv`` in long format, with the units in the column
+    names. Scalars go to ``<stem>_scalars.csv``. Numbers are written as the shortest
+    decimal that reads back to the same float (Python's ``repr``: ``0.1``, not
+    ``0.10000000000000001``), so the files round-trip exactly.
 
     Parameters
     ----------
@@ -372,6 +395,8 @@ def write_csv(ds: xr.Dataset, directory: str | Path, stem: str = "results") -> l
     list of Path
         Files written.
     """
+    import pandas as pd
+
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     groups: dict[tuple[str, ...], list[str]] = {}
@@ -382,36 +407,35 @@ def write_csv(ds: xr.Dataset, directory: str | Path, stem: str = "results") -> l
         groups.setdefault(key, []).append(name)
     written = []
 
-    def col(name: str, v: xr.DataArray) -> str:
-        u = str(v.attrs.get("units", "")).replace(" ", "")
-        return f"{name}_{u}" if u and u != "1" else name
+    def units(v: xr.DataArray) -> str:
+        return str(v.attrs.get("units", ""))
 
     for dims, names in groups.items():
         if dims == ("time",):
-            cols = {"time_s": ds["time"].values}
+            t_units = str(ds["time"].attrs.get("units", "s")) if "time" in ds.coords else "s"
+            cols = {_header("time", t_units if "since" not in t_units else ""):
+                    ds["time"].values}
             for n in names:
                 v = ds[n]
                 if v.ndim == 1:
-                    cols[col(n, v)] = v.values
+                    cols[_header(n, units(v))] = v.values
                 else:
                     other = v.dims[1]
                     labels = ds[other].values if other in ds.coords else range(v.shape[1])
+                    per = _label_units(units(v), v.shape[1])
                     for j, lab in enumerate(labels):
-                        cols[f"{col(n, v)}[{lab}]"] = v.values[:, j]
-            import pandas as pd
-
+                        cols[_header(n, per[j], lab)] = v.values[:, j]
             f = directory / f"{stem}.csv"
-            pd.DataFrame(cols).to_csv(f, index=False, float_format="%.17g")
+            pd.DataFrame(cols).to_csv(f, index=False)
         else:
             sub = ds[names]
             f = directory / (f"{stem}_{'_'.join(dims)}.csv" if dims else f"{stem}_scalars.csv")
             if dims:
-                sub.to_dataframe().to_csv(f, float_format="%.17g")
+                df = sub.to_dataframe()
+                df.columns = [_header(c, units(ds[c])) for c in df.columns]
+                df.to_csv(f)
             else:
-                import pandas as pd
-
-                pd.DataFrame({col(n, ds[n]): [ds[n].values.item()] for n in names}).to_csv(
-                    f, index=False, float_format="%.17g"
-                )
+                pd.DataFrame({_header(n, units(ds[n])): [ds[n].values.item()]
+                              for n in names}).to_csv(f, index=False)
         written.append(f)
     return written

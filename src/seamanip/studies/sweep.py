@@ -5,7 +5,7 @@ A sweep varies any parameters of a scenario, named by their dotted path in the f
     [sweep.grid]                      # cartesian product of all grid parameters
     "sea.Hs_m" = [1.0, 2.0, 3.0]      # explicit values
     "sea.Tp_s" = { linspace = [6.0, 12.0, 4] }     # start, stop, number of values
-    "tether.n_segments" = { range = [10, 50, 10] } # integers start <= n < stop, step
+    "tether.segments" = { range = [10, 50, 10] }    # integers start <= n < stop, step
 
     [sweep.random]                    # `samples` draws, combined with every grid point
     samples = 20
@@ -860,6 +860,8 @@ def _run_sweep_locked(
     if time_series:
         write_time_series(plan, out)
     studies = write_studies(ds, out)
+    if write_sweep_figure(ds, out):
+        studies.append("sweep.png")
     report = {
         "n_cases": len(plan.cases), "n_reused": n_reused, "n_computed": n_computed,
         "n_failed": len(failed), "failed": failed, "n_failed_recorded": len(recorded),
@@ -903,6 +905,123 @@ def write_studies(ds: xr.Dataset, out: Path) -> list[str]:
                      out / "exceedance.nc")
         written.append("exceedance.nc")
     return written
+
+
+#: summary quantities that describe the run, not the study's result (not drawn)
+_BOOKKEEPING = ("n_rhs_evaluations", "simulated_time_s", "wall_time", "real_time_factor",
+                "seed", "stored", "case_id", "complete")
+
+
+def sweep_quantities(ds: xr.Dataset, limit: int = 6) -> list[str]:
+    """The combined summary quantities a sweep's figure shows (the study's results).
+
+    Numeric variables over the swept dimensions that vary across the cases, without
+    bookkeeping (evaluation counts, times, seeds) and without the swept parameters
+    themselves; peaks (``max_*``) and RMS values first.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Combined summaries (:func:`combine`).
+    limit : int
+        Most quantities returned.
+
+    Returns
+    -------
+    list of str
+    """
+    names = []
+    for n, v in ds.data_vars.items():
+        if v.dtype.kind not in "fiu" or any(b in n for b in _BOOKKEEPING):
+            continue
+        if not set(v.dims) or set(v.dims) - set(ds.dims):
+            continue
+        vals = np.asarray(v.values, float)
+        if not np.any(np.isfinite(vals)) or np.nanmax(vals) == np.nanmin(vals):
+            continue
+        if any(n == str(d).rsplit(".", 1)[-1] for d in ds.dims):
+            continue  # a swept parameter echoed in the summary
+        names.append(n)
+    order = {n: i for i, n in enumerate(names)}
+    names.sort(key=lambda n: (not n.startswith("max_"), "rms" not in n, order[n]))
+    return names[:limit]
+
+
+def write_sweep_figure(ds: xr.Dataset, out: Path) -> bool:
+    """Draw ``sweep.png``: each result quantity against the first swept parameter.
+
+    One panel per quantity (:func:`sweep_quantities`); the x axis is the first grid
+    parameter (one line per value of a second grid parameter, if any); the random samples
+    at each grid point are drawn as points with their mean as the line, so the spread over
+    seeds shows. A study with random samples only draws a histogram of each quantity.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Combined summaries (:func:`combine`).
+    out : Path
+        Sweep output directory.
+
+    Returns
+    -------
+    bool
+        True if the figure was written.
+    """
+    from seamanip.scenarios.kinds._common import headless_pyplot
+    from seamanip.scenarios.output import write_figure
+    from seamanip.scenarios.report import split_unit
+
+    quantities = sweep_quantities(ds)
+    if not quantities:
+        return False
+    plt = headless_pyplot()
+    grid = [d for d in ds.dims if d != "sample"]
+    n = len(quantities)
+    cols = min(n, 3)
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 3.6 * rows),
+                             constrained_layout=True, squeeze=False)
+    for ax, q in zip(axes.ravel(), quantities, strict=False):
+        v = ds[q]
+        name, unit = split_unit(q)
+        ylab = f"{name} [{unit}]" if unit else name
+        if grid:
+            x_dim = grid[0]
+            others = [d for d in v.dims if d not in (x_dim, "sample")]
+            stacked = v.transpose(x_dim, *others, *(["sample"] if "sample" in v.dims else []))
+            x = np.asarray(ds[x_dim].values)
+            vals = np.asarray(stacked.values, float).reshape(len(x), -1,
+                                                            ds.sizes.get("sample", 1)
+                                                            if "sample" in v.dims else 1)
+            labels = ([", ".join(f"{d} = {ds[d].values[i]}" for d in others)
+                       for i in np.ndindex(*[ds.sizes[d] for d in others])]
+                      if others else [""])
+            for k in range(vals.shape[1]):
+                pts = vals[:, k, :]
+                color = f"C{k % 10}"
+                if pts.shape[1] > 1:
+                    for j in range(pts.shape[1]):
+                        ax.plot(x, pts[:, j], ".", color=color, alpha=0.5, ms=4)
+                ax.plot(x, np.nanmean(pts, axis=1), "-o", color=color, ms=3,
+                        label=(labels[k] or None) if k < len(labels) else None)
+            ax.set_xlabel(x_dim)
+            if others and vals.shape[1] <= 8:
+                ax.legend(fontsize=7, loc="best")
+        else:
+            ax.hist(np.asarray(v.values, float).ravel(), bins="auto")
+            ax.set_xlabel(ylab)
+            ylab = "number of samples"
+        ax.set_ylabel(ylab)
+        ax.set_title(name if len(name) < 40 else name[:37] + "...")
+        ax.grid(alpha=0.3)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    note = " (points: random samples, line: their mean)" if "sample" in ds.dims and grid else ""
+    fig.suptitle(f"sweep of {Path(str(ds.attrs.get('scenario_file', ''))).name}: "
+                 f"{ds.attrs.get('n_cases', '')} cases{note}")
+    write_figure(fig, out / "sweep.png")
+    plt.close(fig)
+    return True
 
 
 # --- combining -----------------------------------------------------------------------------

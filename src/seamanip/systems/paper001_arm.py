@@ -210,9 +210,47 @@ class MountPoint:
         return fr.homogeneous(fr.T_FLU_TO_FRD, fr.T_FLU_TO_FRD @ p)
 
 
+@dataclass(frozen=True)
+class LinkMass:
+    """A user's mass properties for one link of the arm (None: keep Table 6's value).
+
+    Attributes
+    ----------
+    mass_kg : float, optional
+        Link mass [kg].
+    com_m : tuple of float, optional
+        Centre of mass in the link's DH frame ``{i}`` [m] (Table 6's ``r_i``).
+    inertia_kg_m2 : tuple of tuple of float, optional
+        Inertia tensor about the centre of mass, axes of ``{i}`` [kg m^2] (tensor entries,
+        i.e. ``-I_xy`` off the diagonal for Craig's products).
+    """
+
+    mass_kg: float | None = None
+    com_m: tuple[float, float, float] | None = None
+    inertia_kg_m2: tuple[tuple[float, float, float], ...] | None = None
+
+
+@dataclass(frozen=True)
+class Payload:
+    """A point-mass payload carried by the elevation link (link 2).
+
+    Attributes
+    ----------
+    mass_kg : float
+        Payload mass [kg] (>= 0).
+    position_m : tuple of float
+        Its position in link 2's DH frame ``{2}`` [m] (``x_2`` along the arm, raised by the
+        elevation angle; ``z_2`` the elevation axis).
+    """
+
+    mass_kg: float = 0.0
+    position_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
 def chain(
     variant: Variant = "full", mount: MountPoint | None = None, tool_offset_m: float = 0.0,
-    products_sign: float = -1.0,
+    products_sign: float = -1.0, links: tuple[LinkMass | None, LinkMass | None] = (None, None),
+    payload: Payload | None = None,
 ) -> Chain:
     """The arm as a numeric :class:`~seamanip.dynamics.model.Chain` in the FRD ship frame.
 
@@ -226,6 +264,12 @@ def chain(
         Table 1's ``r``: tool frame at ``r`` along ``z_2`` (no value in the paper).
     products_sign : {-1.0, +1.0}
         Sign convention of the products of inertia (see module docstring).
+    links : (LinkMass or None, LinkMass or None)
+        A user's mass, centre of mass and inertia of the azimuth and elevation links, each
+        field replacing the variant's value (None keeps it).
+    payload : Payload, optional
+        A point mass fixed to the elevation link
+        (:func:`seamanip.multibody.model.with_point_mass`).
 
     Returns
     -------
@@ -233,12 +277,13 @@ def chain(
     """
     from seamanip.dynamics.model import Chain, make_link
     from seamanip.kinematics.dh import DHJoint
+    from seamanip.multibody.model import Link, with_point_mass
 
     _check_variant(variant)
     if not np.isfinite(tool_offset_m):
         raise ValueError(f"tool_offset_m = {tool_offset_m!r}; must be finite")
     v = parameters(variant)
-    links = tuple(
+    base_links = tuple(
         make_link(
             v[f"m_{i}"],
             (v[f"r_x{i}"], v[f"r_y{i}"], v[f"r_z{i}"]),
@@ -248,11 +293,26 @@ def chain(
         )
         for i, nm in ((1, "azimuth"), (2, "elevation"))
     )
+    if len(links) != 2:
+        raise ValueError(f"links: need 2 entries (azimuth, elevation), got {len(links)}")
+    built = []
+    for link, user in zip(base_links, links, strict=True):
+        if user is not None:
+            link = Link(link.mass if user.mass_kg is None else float(user.mass_kg),
+                        link.com if user.com_m is None else np.asarray(user.com_m, float),
+                        link.inertia if user.inertia_kg_m2 is None
+                        else np.asarray(user.inertia_kg_m2, float), None, link.name)
+        built.append(link)
+    if payload is not None:
+        built[1] = with_point_mass(built[1], payload.mass_kg, payload.position_m)
+    links_out = tuple(built)
     joints = (DHJoint.modified(0.0, 0.0, 0.0, 0.0, name="azimuth"),
               DHJoint.modified(0.0, np.pi / 2, 0.0, 0.0, name="elevation"))
     mount = mount or MountPoint()
     tool = fr.homogeneous(np.eye(3), [0.0, 0.0, float(tool_offset_m)])
-    return Chain(joints, links, mount.base_frd(), tool, f"paper001 arm ({variant})")
+    name = f"paper001 arm ({variant})" + (" with user mass properties"
+                                           if any(links) or payload else "")
+    return Chain(joints, links_out, mount.base_frd(), tool, name)
 
 
 # ---------------------------------------------------------------------------------------

@@ -232,11 +232,18 @@ class ShipArm:
         reproduces Table 7's undisturbed values.
     products_sign : {-1.0, +1.0}
         Products-of-inertia convention.
+    links : (LinkMass or None, LinkMass or None)
+        A user's mass properties of the azimuth and elevation links
+        (:class:`seamanip.systems.paper001_arm.LinkMass`; None keeps the variant's).
+    payload : Payload, optional
+        A point mass on the elevation link (:class:`seamanip.systems.paper001_arm.Payload`).
     """
 
     mount_zup: tuple[float, float, float] = MOUNT_DECK_MIDSHIP
     variant: str = "paper"
     products_sign: float = -1.0
+    links: tuple = (None, None)
+    payload: object = None
     _chains: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def chain(self, reference_point: tuple[float, float, float]) -> Chain:
@@ -256,7 +263,8 @@ class ShipArm:
         if key not in self._chains:
             rel = np.asarray(self.mount_zup, float) - np.asarray(key, float)
             self._chains[key] = pa.chain(self.variant, mount=pa.MountPoint(tuple(rel)),
-                                         products_sign=self.products_sign)
+                                         products_sign=self.products_sign,
+                                         links=tuple(self.links), payload=self.payload)
         return self._chains[key]
 
 

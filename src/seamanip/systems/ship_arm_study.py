@@ -208,6 +208,10 @@ class StudyConfig:
         Arm base (DH frame 0) in the hull's Z-up frame, z = 0 at the waterline [m].
     arm_variant : {'paper', 'full'}
         Arm parameter set (:func:`seamanip.systems.paper001_arm.parameters`).
+    arm_links : (LinkMass or None, LinkMass or None)
+        A user's mass properties of the two links (None: the variant's).
+    arm_payload : Payload, optional
+        A point mass on the elevation link.
     trajectory_duration_s : float
         Length of the quintic joint motions = the analysed window [s] (paper: 30 s).
     azimuth_deg, elevation_deg : (float, float)
@@ -230,6 +234,8 @@ class StudyConfig:
     roll_damping_ratio: float = 0.05
     mount_zup_m: tuple[float, float, float] = MOUNT_DECK_MIDSHIP
     arm_variant: str = "paper"
+    arm_links: tuple = (None, None)
+    arm_payload: object = None
     trajectory_duration_s: float = pa.DURATION_S
     azimuth_deg: tuple[float, float] = pa.AZIMUTH_DEG
     elevation_deg: tuple[float, float] = pa.ELEVATION_DEG
@@ -503,7 +509,8 @@ def _arm_result(cfg: StudyConfig, motion: ShipMotion):  # -> ShipArmResult
     t = motion.t - motion.t[0]
     s = pa.undisturbed_trajectory(t, cfg.azimuth_deg, cfg.elevation_deg,
                                   cfg.trajectory_duration_s)
-    return joint_torques(ShipArm(mount_zup=cfg.mount_zup_m, variant=cfg.arm_variant),
+    return joint_torques(ShipArm(mount_zup=cfg.mount_zup_m, variant=cfg.arm_variant,
+                                 links=tuple(cfg.arm_links), payload=cfg.arm_payload),
                          motion, s.q, s.qd, s.qdd, g=cfg.g)
 
 
@@ -700,6 +707,105 @@ def _dataset(cfg: StudyConfig, results: list[CaseResult]) -> xr.Dataset:
         g=cfg.g,
     )
     return ds
+
+
+def seed_statistics(
+    cfg: StudyConfig,
+    databases: Mapping[Any, DatabaseSource],
+    seeds: Sequence[int],
+    progress: Callable[[float, str], None] | None = None,
+    should_stop: Callable[[], bool] | None = None,
+    first: xr.Dataset | None = None,
+) -> dict[str, dict[str, dict[str, Any]]]:
+    """Peak joint torques of every disturbed case over independent sea realisations.
+
+    The peak |torque| over one 30 s window of a random sea is itself random: with one seed
+    it may fall anywhere, early in the window included (the shipped seed puts the azimuth
+    peaks at 0.45 s in every depth, since every depth shares the phases). This runs the
+    cases once per seed (same spectra, ship and arm; the Cummins models are built once)
+    and reports the distribution of the peaks.
+
+    Parameters
+    ----------
+    cfg : StudyConfig
+    databases : mapping
+        As :func:`depth_study`.
+    seeds : sequence of int
+        Seeds of the random phases, one realisation each.
+    progress : callable, optional
+        ``progress(fraction, message)``.
+    should_stop : callable, optional
+        Checked before each realisation; the seeds done so far are used.
+    first : xarray.Dataset, optional
+        A :func:`depth_study` result of ``cfg`` (its seed, ``cfg.seed``) counted as the
+        first realisation without running it again.
+
+    Returns
+    -------
+    dict
+        ``{case: {joint: {"n_seeds", "peak_mean_Nm", "peak_std_Nm" (sample standard
+        deviation, ddof 1), "peak_min_Nm", "peak_max_Nm", "increment_mean_percent" (of the
+        mean peak over the undisturbed peak), "peaks_in_first_second" (how many seeds'
+        peaks fall in the window's first second), "paper_exceedance_fraction" (fraction
+        of seeds whose peak exceeds paper 001's Table 7 value, when it has one),
+        "peaks_Nm" (per seed), "seeds"}}}``.
+    """
+    prog = progress or (lambda f, m="": None)
+    base = np.max(np.abs(undisturbed_case(cfg).tau), axis=0)
+    models: dict[int, CumminsModel] = {}
+    peaks: dict[str, list[np.ndarray]] = {c.name: [] for c in cfg.cases}
+    when: dict[str, list[np.ndarray]] = {c.name: [] for c in cfg.cases}
+    done: list[int] = []
+    if first is not None:
+        t0 = first["time"].values
+        for case in cfg.cases:
+            if case.name in first["case"].values.tolist():
+                a = np.abs(first["joint_torque"].sel(case=case.name).values)
+                idx = np.argmax(a, axis=0)
+                peaks[case.name].append(a[idx, np.arange(a.shape[1])])
+                when[case.name].append(t0[idx] - t0[0])
+        done.append(int(cfg.seed))
+    n = len(seeds) * max(len(cfg.cases), 1)
+    for i, seed in enumerate(seeds):
+        if should_stop is not None and should_stop():
+            break
+        c_seed = replace(cfg, seed=int(seed))
+        for k, case in enumerate(cfg.cases):
+            prog((i * len(cfg.cases) + k) / n, f"seed {seed}: {case.name}")
+            db = _database_for(databases, case)
+            if id(db) not in models:
+                models[id(db)] = cummins_model(cfg, db)
+            r = disturbed_case(c_seed, case, db, models[id(db)])
+            a = np.abs(r.tau)
+            idx = np.argmax(a, axis=0)
+            peaks[case.name].append(a[idx, np.arange(a.shape[1])])
+            when[case.name].append(r.t[idx] - r.t[0])
+        done.append(int(seed))
+    prog(1.0, "done")
+    out: dict[str, dict[str, dict[str, Any]]] = {}
+    for case in cfg.cases:
+        if not peaks[case.name]:
+            continue
+        P = np.array(peaks[case.name])
+        T = np.array(when[case.name])
+        out[case.name] = {}
+        for j, name in enumerate(JOINTS):
+            p = P[:, j]
+            paper = TABLE7_PAPER.get(case.name, {}).get(f"{name}_Nm")
+            out[case.name][name] = {
+                "n_seeds": int(p.size),
+                "peak_mean_Nm": float(p.mean()),
+                "peak_std_Nm": float(p.std(ddof=1)) if p.size > 1 else 0.0,
+                "peak_min_Nm": float(p.min()),
+                "peak_max_Nm": float(p.max()),
+                "increment_mean_percent": float(100.0 * (p.mean() - base[j]) / base[j]),
+                "peaks_in_first_second": int(np.sum(T[:, j] < 1.0)),
+                "paper_exceedance_fraction": (float(np.mean(p > paper)) if paper is not None
+                                              else None),
+                "peaks_Nm": p.tolist(),
+                "seeds": list(done),
+            }
+    return out
 
 
 def table7(ds: xr.Dataset) -> dict[str, dict[str, dict[str, float]]]:

@@ -130,8 +130,8 @@ def run(cfg, ctx: RunContext) -> RunResult:
     s = cfg.simulation
     T = min(s.duration_s, 10.0) if ctx.quick else s.duration_s
     r = run_loop(plant, x0, T, ctx, lambda rr: _dataset(cfg, plant, rr),
-                 step_field="simulation.macro_step_s", step_value=s.macro_step_s,
-                 dt_out=s.output_dt_s, method="fixed", step=s.macro_step_s,
+                 step_field="simulation.step_s", step_value=s.step_s,
+                 dt_out=cfg.outputs.dt_s, method="fixed", step=s.step_s,
                  record_outputs=False)
     ds = _dataset(cfg, plant, r)
     q, qc = ds["q"].values, ds["q_cmd"].values

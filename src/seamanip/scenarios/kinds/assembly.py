@@ -50,10 +50,20 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
+from seamanip.scenarios.vocabulary import Outputs, Renamed
 
 _DOF = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 #: ``seamanip init assembly`` writes this (every section and key commented).
+#: keys of earlier versions (:mod:`seamanip.scenarios.vocabulary`)
+RENAMED = {
+    "bodies[].rho_kg_m3": Renamed("environment.rho_kg_m3"),
+    "bodies[].heading_deg": Renamed("bodies[].rpy_deg", "[0.0, 0.0, heading_deg]"),
+    "bodies[].sea.significant_wave_height_m": Renamed("bodies[].sea.hs_m"),
+    "simulation.output_dt_s": Renamed("outputs.dt_s"),
+    "simulation.macro_step_s": Renamed("simulation.step_s"),
+}
+
 TEMPLATE = """\
 # seamanip scenario, kind 'assembly': a system composed from named blocks.
 # Written by `seamanip init`. Check with `seamanip check FILE`, run with
@@ -72,10 +82,9 @@ name = "rov"
 type = "vehicle"
 catalogue = "paper000"
 position_ned_m = [40.0, 0.0, 60.0]   # start position [m], NED (z = depth, down > 0)
-heading_deg = 0.0                   # start yaw [deg]
+rpy_deg = [0.0, 0.0, 0.0]           # start attitude [deg]: ZYX roll, pitch, yaw
 locked_dofs = []                    # e.g. ["roll", "pitch"]: body velocity components held at 0
 thruster_signals = [0.0, 0.0, 0.0]  # held from the start, each in [-1, 1] (one per thruster)
-# rho_kg_m3 = 1025.0                # water density (default: the vehicle's design water)
 
 # One chain on the body: catalogue 'paper000_platform', or DH rows ([[chains.dh]] with
 # a_m, alpha_deg, d_m, theta_deg, joint_type, mass_kg, com_m, inertia_kg_m2).
@@ -124,15 +133,21 @@ body = "rov"
 heading_deg = 0.0
 depth_m = 60.0                      # depth set-point [m] (down > 0)
 surge_force_N = 0.0                 # open-loop surge force added to the demand [N]
-rate_hz = 20.0                      # an integer fraction of 1 / macro_step_s
+rate_hz = 20.0                      # an integer fraction of 1 / simulation.step_s
 bandwidth_rad_s = 0.6
+
+# [environment]
+# rho_kg_m3 = 1025.0                # water density (default: the vehicle's design water)
 
 [simulation]
 duration_s = 30.0
-output_dt_s = 0.1                   # a multiple of macro_step_s
 method = "multirate"                # fixed macro step, the tether sub-cycled
-macro_step_s = 0.01                 # at most the system's stable step (checked, named if not)
+step_s = 0.01                       # at most the system's stable step (checked, named if not)
 winch_subcycle = false              # the winch drum in the tether's sub-cycle
+
+[outputs]
+dt_s = 0.1                          # output interval [s], a multiple of simulation.step_s
+figures = true
 """
 
 Vec3 = tuple[FiniteFloat, FiniteFloat, FiniteFloat]
@@ -145,8 +160,6 @@ class VehicleBody(ScenarioModel):
     type: Literal["vehicle"] = "vehicle"
     catalogue: Literal["paper000", "bluerov2_heavy"] = param(
         "paper000", description="vehicle: paper 000's ROV or the BlueROV2 Heavy")
-    rho_kg_m3: PositiveFloat | None = param(
-        None, unit="kg m-3", description="water density (default: the vehicle's design water)")
     file: str = param(
         "", description="UUV Simulator / DAVE hydrodynamic parameters (xacro, URDF, SDF or "
         "YAML; path relative to this scenario file): mass, inertia, added mass, damping, "
@@ -156,7 +169,8 @@ class VehicleBody(ScenarioModel):
     locked_dofs: tuple[Literal["surge", "sway", "heave", "roll", "pitch", "yaw"], ...] = param(
         (), description="hull DOFs held at zero (FRD body velocity components)")
     position_ned_m: Vec3 = param((0.0, 0.0, 10.0), unit="m", description="start, NED")
-    heading_deg: FiniteFloat = param(0.0, unit="degree", description="start yaw (NED)")
+    rpy_deg: Vec3 = param((0.0, 0.0, 0.0), unit="deg",
+                          description="start attitude: ZYX roll, pitch, yaw (NED/FRD)")
     thruster_signals: tuple[FiniteFloat, ...] = param(
         (), unit="1", description="thruster signals held from the start, each in [-1, 1] "
         "(default zeros; a controller may write them)")
@@ -336,19 +350,28 @@ class ControllerSpec(ScenarioModel):
     surge_force_N: FiniteFloat = param(0.0, unit="N", description="open-loop surge force")
     rate_hz: PositiveFloat = param(20.0, unit="Hz", description="sampling rate")
     bandwidth_rad_s: PositiveFloat = param(0.6, unit="rad s-1", description="loop bandwidth")
+    attitude_bandwidth_rad_s: PositiveFloat | None = param(
+        None, unit="rad s-1", description="roll and pitch loop bandwidth, vehicles with six or "
+        "more thrusters (default: bandwidth_rad_s)")
 
 
 class Simulation(ScenarioModel):
     """The run loop."""
 
     duration_s: Duration = param(30.0, unit="s", description="simulated time")
-    output_dt_s: TimeStep = param(0.1, unit="s", description="output sampling")
     method: Literal["adaptive", "multirate"] = param(
         "multirate", description="adaptive (DOP853) or multirate (fixed macro step)")
     rtol: PositiveFloat = param(1e-8, unit="1", description="adaptive: relative tolerance")
     atol: PositiveFloat = param(1e-9, unit="1", description="adaptive: absolute tolerance")
-    macro_step_s: TimeStep = param(0.01, unit="s", description="multirate: macro step")
+    step_s: TimeStep = param(0.01, unit="s", description="multirate: macro step")
     winch_subcycle: bool = param(False, description="multirate: winch in the tether sub-cycle")
+
+
+class Environment(ScenarioModel):
+    """The water (one for every body)."""
+
+    rho_kg_m3: PositiveFloat | None = param(
+        None, unit="kg m-3", description="water density (default: the vehicle's design water)")
 
 
 class Config(ScenarioModel):
@@ -360,7 +383,9 @@ class Config(ScenarioModel):
     chains: tuple[ChainSpec, ...] = ()
     tethers: tuple[TetherSpec, ...] = ()
     controllers: tuple[ControllerSpec, ...] = ()
+    environment: Environment = Environment()
     simulation: Simulation = Simulation()
+    outputs: Outputs = Outputs()
 
     @model_validator(mode="after")
     def _wiring(self) -> Config:
@@ -428,16 +453,16 @@ class Config(ScenarioModel):
                                      c.body)
         s = self.simulation
         if s.method == "multirate":
-            n = s.output_dt_s / s.macro_step_s
+            n = self.outputs.dt_s / s.step_s
             if abs(n - round(n)) > 1e-9 * n:
                 raise scenario_error("output step not a multiple of the macro step",
-                                     "output_dt_s = k * macro_step_s",
-                                     "simulation.output_dt_s", s.output_dt_s)
+                                     "outputs.dt_s = k * simulation.step_s",
+                                     "outputs.dt_s", self.outputs.dt_s)
             for i, c in enumerate(self.controllers):
-                k = 1.0 / (c.rate_hz * s.macro_step_s)
+                k = 1.0 / (c.rate_hz * s.step_s)
                 if abs(k - round(k)) > 1e-9 * k or round(k) < 1:
-                    raise scenario_error("rate not an integer fraction of 1/macro_step",
-                                         f"1/(k * {s.macro_step_s:g} s)",
+                    raise scenario_error("rate not an integer fraction of 1/step_s",
+                                         f"1/(k * {s.step_s:g} s)",
                                          f"controllers[{i}].rate_hz", c.rate_hz)
         elif self.tethers:
             raise scenario_error("an adaptive explicit run with a stiff tether takes hours",
@@ -537,7 +562,8 @@ def build_vehicle(cfg: Config, base_dir=None):
 
     b = next(x for x in cfg.bodies if x.type == "vehicle")
     c = cfg.chains[0]
-    rmp = _chain_model(c, base_dir, b.rho_kg_m3 or 1025.0)
+    rho_cfg = cfg.environment.rho_kg_m3
+    rmp = _chain_model(c, base_dir, rho_cfg or 1025.0)
     if b.file:
         import dataclasses
 
@@ -545,14 +571,14 @@ def build_vehicle(cfg: Config, base_dir=None):
 
         thr = cat.CATALOGUE[b.catalogue]().thrusters
         veh, rho_file = rov_from_uuv_simulator(resolve_path(b.file, base_dir), thrusters=thr)
-        rho = b.rho_kg_m3 or rho_file
+        rho = rho_cfg or rho_file
         veh = dataclasses.replace(veh, rho_design=rho)
     elif b.catalogue == "paper000":
-        rho = b.rho_kg_m3 or 1025.0
+        rho = rho_cfg or 1025.0
         veh = rs.paper000_vehicle_with_rmp(rmp, rho, b.neutral, b.level)
     else:
         # the vehicle sized for the water it is in (ballast for another density)
-        veh = (cat.CATALOGUE[b.catalogue](b.rho_kg_m3) if b.rho_kg_m3
+        veh = (cat.CATALOGUE[b.catalogue](rho_cfg) if rho_cfg
                else cat.CATALOGUE[b.catalogue]())
         rho = veh.rho_design
     locks = tuple(sorted({_DOF.index(d) for d in b.locked_dofs}))
@@ -580,8 +606,7 @@ def build_vehicle(cfg: Config, base_dir=None):
     ref = _reference(servo, rmp.n)
     qd0 = ref(0.0)[1] if ref is not None else None
     try:
-        x0 = rs.initial_state(system, b.position_ned_m,
-                              (0.0, 0.0, np.deg2rad(b.heading_deg)), qd=qd0)
+        x0 = rs.initial_state(system, b.position_ned_m, np.deg2rad(b.rpy_deg), qd=qd0)
     except RuntimeError as e:  # the tether's static shape between its ends
         from seamanip.scenarios.base import ScenarioInputError
 
@@ -599,22 +624,13 @@ def build_vehicle(cfg: Config, base_dir=None):
 
 
 def _autopilot(cs: ControllerSpec, veh, rho: float):
-    from seamanip.control.autopilots import Autopilot, AxisLoop, pid_from_poles
+    from seamanip.control.autopilots import heading_depth_autopilot
 
-    M = veh.M
-    w = cs.bandwidth_rad_s
-    loops = [AxisLoop("down", cs.depth_m, pid_from_poles(M[2, 2], w), ref_omega=w / 2,
-                      mass=M[2, 2]),
-             AxisLoop("heading", np.deg2rad(cs.heading_deg), pid_from_poles(M[5, 5], w),
-                      ref_omega=w / 2, mass=M[5, 5])]
-    dofs = ("surge", "heave", "yaw")
-    if len(veh.thrusters) >= 6:  # enough vertical thrusters to hold roll and pitch level too
-        loops += [AxisLoop(a, 0.0, pid_from_poles(M[k, k], w)) for a, k in (("roll", 3),
-                                                                             ("pitch", 4))]
-        dofs = ("surge", "heave", "roll", "pitch", "yaw")
-    bias = {"surge": cs.surge_force_N} if cs.surge_force_N else {}
-    return Autopilot(veh, rho, loops, dofs, rate_hz=cs.rate_hz,
-                     tau_bias=bias, name=cs.name)
+    return heading_depth_autopilot(veh, rho, cs.heading_deg, cs.depth_m,
+                                   surge_force_N=cs.surge_force_N, rate_hz=cs.rate_hz,
+                                   bandwidth_rad_s=cs.bandwidth_rad_s,
+                                   attitude_bandwidth_rad_s=cs.attitude_bandwidth_rad_s,
+                                   name=cs.name)
 
 
 # --------------------------------------------------------------------------- run
@@ -652,13 +668,13 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         return _dataset(cfg, plant, r, commands)
 
     if s.method == "adaptive":
-        run_ = run_loop(plant, x0, T, ctx, to_dataset, dt_out=s.output_dt_s, method="adaptive",
-                        rk_method="DOP853", rtol=s.rtol, atol=s.atol, max_step=0.05,
-                        record_outputs=False)
+        run_ = run_loop(plant, x0, T, ctx, to_dataset, dt_out=cfg.outputs.dt_s,
+                        method="adaptive", rk_method="DOP853", rtol=s.rtol, atol=s.atol,
+                        max_step=0.05, record_outputs=False)
     else:
-        run_ = run_loop(plant, x0, T, ctx, to_dataset, step_field="simulation.macro_step_s",
-                        step_value=s.macro_step_s, dt_out=s.output_dt_s, method="fixed",
-                        step=s.macro_step_s, controllers=controllers, sensors=sensors,
+        run_ = run_loop(plant, x0, T, ctx, to_dataset, step_field="simulation.step_s",
+                        step_value=s.step_s, dt_out=cfg.outputs.dt_s, method="fixed",
+                        step=s.step_s, controllers=controllers, sensors=sensors,
                         record_outputs=False)
     ds = to_dataset(run_)
     summary = _summary(cfg, plant, run_, ds)

@@ -41,9 +41,20 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
+from seamanip.scenarios.vocabulary import Outputs as _Outputs
+from seamanip.scenarios.vocabulary import Renamed
 from seamanip.sim.results import time_series_dataset
 
 _TWO_PI = 2.0 * math.pi
+
+
+#: keys of earlier versions (:mod:`seamanip.scenarios.vocabulary`); the specific keys of the
+#: old [integration] table first, then the table itself
+RENAMED = {
+    "integration.dt_s": Renamed("simulation.step_s"),
+    "integration.output_every": Renamed("outputs.dt_s", "output_every x simulation.step_s"),
+    "integration": Renamed("simulation"),
+}
 
 
 class System(ScenarioModel):
@@ -145,17 +156,24 @@ class Forcing(ScenarioModel):
         return a, w, phi
 
 
-class Integration(ScenarioModel):
+class Simulation(ScenarioModel):
     """Numerical integration."""
 
+    duration_s: Duration = param(10.0, unit="s", description="simulated time")
     method: Literal["rk4", "dop853", "rk45", "radau"] = param(
         "rk4", description="rk4 (fixed step) or an adaptive scipy method"
     )
-    dt_s: TimeStep = param(1e-3, unit="s", description="rk4 step; output sample interval")
-    duration_s: Duration = param(10.0, unit="s", description="simulated time")
-    output_every: PositiveInt = param(1, unit="1", description="keep every n-th rk4 step")
+    step_s: TimeStep = param(1e-3, unit="s", description="rk4 step (adaptive methods: the "
+                             "default output interval)")
     rtol: PositiveFloat = param(1e-9, unit="1", description="adaptive methods: relative tol.")
     atol: PositiveFloat = param(1e-12, unit="m", description="adaptive methods: absolute tol.")
+
+
+class Outputs(_Outputs):
+    """What a run writes, and how often."""
+
+    dt_s: TimeStep | None = param(None, unit="s", description="output sample interval "
+                                  "(rk4: a multiple of simulation.step_s; default: the step)")
 
 
 class Config(ScenarioModel):
@@ -167,17 +185,25 @@ class Config(ScenarioModel):
     )
     initial: Initial = Initial()
     forcing: Forcing = Forcing()
-    integration: Integration = Integration()
+    simulation: Simulation = Simulation()
+    outputs: Outputs = Outputs()
 
     @model_validator(mode="after")
     def _stable_step(self) -> Config:
-        it, s = self.integration, self.system
-        n = it.duration_s / it.dt_s
+        it, s = self.simulation, self.system
+        n = it.duration_s / it.step_s
         if n > 5e7:
             raise scenario_error(
-                f"{n:.3g} steps is too many", "duration_s / dt_s <= 5e7",
-                "integration.dt_s", it.dt_s,
+                f"{n:.3g} steps is too many", "duration_s / step_s <= 5e7",
+                "simulation.step_s", it.step_s,
             )
+        out = self.outputs.dt_s
+        if out is not None and it.method == "rk4":
+            k = out / it.step_s
+            if abs(k - round(k)) > 1e-9 * max(k, 1.0) or round(k) < 1:
+                raise scenario_error("output interval not a multiple of the rk4 step",
+                                     f"a multiple of simulation.step_s = {it.step_s:g}",
+                                     "outputs.dt_s", out)
         if it.method == "rk4":
             # fastest eigenvalue of the homogeneous system; RK4's real-axis stability limit is
             # |lambda| dt < 2.785, on the imaginary axis 2.828: require 2.5 (margin).
@@ -189,11 +215,11 @@ class Config(ScenarioModel):
             )
             # resolve the fastest of the system and the forcing with >= 2.5 steps per radian
             need = 2.5 / max(lam, w_f)
-            if it.dt_s > need:
+            if it.step_s > need:
                 raise scenario_error(
                     f"step too large for rk4 (fastest rate {max(lam, w_f):.4g} rad/s)",
-                    f"dt_s <= {need:.4g} s (2.5 / fastest rate), or an adaptive method",
-                    "integration.dt_s", it.dt_s,
+                    f"step_s <= {need:.4g} s (2.5 / fastest rate), or an adaptive method",
+                    "simulation.step_s", it.step_s,
                 )
         return self
 
@@ -317,7 +343,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         Dataset with ``x, v, F, x_exact, v_exact, x_error, F_transmitted`` over ``time``;
         summary with peaks, RMS and the error against the exact solution.
     """
-    s, it = cfg.system, cfg.integration
+    s, it = cfg.system, cfg.simulation
     m, k, c = s.mass_kg, s.stiffness_N_m, s.damping_N_s_m
     a, w, phi = cfg.forcing.components()
 
@@ -326,7 +352,8 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         return np.array([y[1], (f - c * y[1] - k * y[0]) / m])
 
     duration = min(it.duration_s, 2.0) if ctx.quick else it.duration_s
-    n_steps = max(1, round(duration / it.dt_s))
+    n_steps = max(1, round(duration / it.step_s))
+    dt_out = cfg.outputs.dt_s or it.step_s
     y0 = np.array([cfg.initial.x0_m, cfg.initial.v0_m_s])
 
     from seamanip.scenarios.kinds._common import run_loop
@@ -340,14 +367,14 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         return _dataset(cfg, r.t, r.x)
 
     if it.method == "rk4":
-        traj = run_loop(system, y0, n_steps * it.dt_s, ctx, to_dataset,
-                        step_field="integration.dt_s", step_value=it.dt_s,
-                        dt_out=it.dt_s * it.output_every, method="fixed", step=it.dt_s,
+        traj = run_loop(system, y0, n_steps * it.step_s, ctx, to_dataset,
+                        step_field="simulation.step_s", step_value=it.step_s,
+                        dt_out=dt_out, method="fixed", step=it.step_s,
                         record_outputs=False)
     else:
         method = {"dop853": "DOP853", "rk45": "RK45", "radau": "Radau"}[it.method]
-        traj = run_loop(system, y0, n_steps * it.dt_s, ctx, to_dataset,
-                        dt_out=it.dt_s, rk_method=method, rtol=it.rtol, atol=it.atol,
+        traj = run_loop(system, y0, n_steps * it.step_s, ctx, to_dataset,
+                        dt_out=dt_out, rk_method=method, rtol=it.rtol, atol=it.atol,
                         record_outputs=False)
     ds = _dataset(cfg, traj.t, traj.x)
     x = ds["x"].values

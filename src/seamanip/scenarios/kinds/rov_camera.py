@@ -31,15 +31,33 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
+from seamanip.scenarios.vocabulary import Outputs, Renamed
 from seamanip.sim.results import time_series_dataset
 
 _DOF = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+
+#: Keys of earlier versions, still read (translated to the new keys) while
+#: scenarios/rov_camera_pan.toml and rov_camera_pan_tether.toml use them; once those files
+#: use the new keys, this table becomes ``RENAMED`` (an error naming the new key), as in
+#: every other kind (:mod:`seamanip.scenarios.vocabulary`).
+RENAMED_ACCEPTED = {
+    "vehicle.rho_kg_m3": Renamed("environment.rho_kg_m3"),
+    "initial.heading_deg": Renamed("initial.rpy_deg", "[0.0, 0.0, heading_deg]",
+                                   lambda h: [0.0, 0.0, h]),
+    "simulation.output_dt_s": Renamed("outputs.dt_s"),
+    "simulation.macro_step_s": Renamed("simulation.step_s"),
+}
+
+
+class Environment(ScenarioModel):
+    """The water."""
+
+    rho_kg_m3: PositiveFloat = param(1025.0, unit="kg m-3", description="water density")
 
 
 class Vehicle(ScenarioModel):
     """Paper 000's vehicle (hull re-balanced for the platform)."""
 
-    rho_kg_m3: PositiveFloat = param(1025.0, unit="kg m-3", description="water density")
     neutral: bool = param(True, description="total mass = rho V (else hull = 120 kg - RMP)")
     level: bool = param(True, description="hull CG placed so the vehicle floats level")
     locked_dofs: tuple[Literal["surge", "sway", "heave", "roll", "pitch", "yaw"], ...] = param(
@@ -94,20 +112,20 @@ class Initial(ScenarioModel):
 
     position_ned_m: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = param(
         (0.0, 0.0, 50.0), unit="m", description="hull origin, NED")
-    heading_deg: FiniteFloat = param(0.0, unit="degree", description="hull yaw (NED)")
+    rpy_deg: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = param(
+        (0.0, 0.0, 0.0), unit="deg", description="hull ZYX roll, pitch, yaw (NED/FRD)")
 
 
 class Simulation(ScenarioModel):
     """Integration."""
 
     duration_s: Duration = param(60.0, unit="s", description="simulated time")
-    output_dt_s: TimeStep = param(0.1, unit="s", description="output sampling")
     method: Literal["adaptive", "multirate"] = param(
         "adaptive", description="adaptive (DOP853, error control) or multirate (fixed "
         "macro step, discrete controller, tether sub-cycled)")
     rtol: PositiveFloat = param(1e-8, unit="1", description="adaptive: relative tolerance")
     atol: PositiveFloat = param(1e-9, unit="1", description="adaptive: absolute tolerance")
-    macro_step_s: TimeStep = param(0.01, unit="s", description="multirate: macro step")
+    step_s: TimeStep = param(0.01, unit="s", description="multirate: macro step")
     winch_subcycle: bool = param(
         False, description="multirate: integrate the winch drum with the tether sub-steps "
         "(needed for macro steps above 12 ms with a winch: its drum mode is ~230 1/s)")
@@ -119,28 +137,30 @@ class Config(ScenarioModel):
     kind: Literal["rov_camera"] = "rov_camera"
     description: str = ""
     vehicle: Vehicle = Vehicle()
+    environment: Environment = Environment()
     platform: Platform = Platform()
     commands: Commands = Commands()
     tether: Tether = Tether()
     initial: Initial = Initial()
     simulation: Simulation = Simulation()
+    outputs: Outputs = Outputs()
 
     @model_validator(mode="after")
     def _consistent(self) -> Config:
         s = self.simulation
         if s.method == "multirate":
-            n = s.output_dt_s / s.macro_step_s
+            n = self.outputs.dt_s / s.step_s
             if abs(n - round(n)) > 1e-9 * n:
                 raise scenario_error("output step not a multiple of the macro step",
-                                     "output_dt_s = k * macro_step_s",
-                                     "simulation.output_dt_s", s.output_dt_s)
+                                     "outputs.dt_s = k * simulation.step_s",
+                                     "outputs.dt_s", self.outputs.dt_s)
             bound, what = _step_bound(self)
-            if s.macro_step_s > bound * (1 + 1e-12):
+            if s.step_s > bound * (1 + 1e-12):
                 raise scenario_error(f"macro step beyond the RK4 stability of {what}",
-                                     f"macro_step_s <= {bound:.4g} s" + (
+                                     f"step_s <= {bound:.4g} s" + (
                                          " (or winch_subcycle = true)"
                                          if "winch" in what and not s.winch_subcycle else ""),
-                                     "simulation.macro_step_s", s.macro_step_s)
+                                     "simulation.step_s", s.step_s)
         if s.winch_subcycle and not (s.method == "multirate" and self.tether.enabled
                                      and self.tether.winch):
             raise scenario_error("winch_subcycle needs the multirate method and a tether "
@@ -185,14 +205,14 @@ def build(cfg: Config):
     from seamanip.vehicles import rov as rv
 
     rmp = paper000_rmp(gear_ratio=cfg.platform.gear_ratio)
-    veh = rs.paper000_vehicle_with_rmp(rmp, cfg.vehicle.rho_kg_m3, cfg.vehicle.neutral,
-                                       cfg.vehicle.level)
+    rho = cfg.environment.rho_kg_m3
+    veh = rs.paper000_vehicle_with_rmp(rmp, rho, cfg.vehicle.neutral, cfg.vehicle.level)
     locks = tuple(sorted({_DOF.index(d) for d in cfg.vehicle.locked_dofs}))
-    hull = rv.RovModel(veh, rv.Environment(rho=cfg.vehicle.rho_kg_m3), locked_dofs=locks)
+    hull = rv.RovModel(veh, rv.Environment(rho=rho), locked_dofs=locks)
     tm = None
     if cfg.tether.enabled:
         tm = TetherModel(n_segments=int(cfg.tether.segments), length=cfg.tether.length_m,
-                         rho_water=cfg.vehicle.rho_kg_m3)
+                         rho_water=rho)
     p = cfg.platform
     ctrl = rs.JointController(p.kp_V_rad, p.ki_V_rad_s, p.kd_V_s_rad, p.feedforward)
     winch = None
@@ -208,8 +228,8 @@ def build(cfg: Config):
     ref = rs.sine_joint_reference(c.q_amplitude_rad, c.q_omega_rad_s)
     commands = rs.Commands(ref, lambda t: u)
     _, qd0, _ = ref(0.0)
-    x0 = rs.initial_state(system, cfg.initial.position_ned_m,
-                          (0.0, 0.0, np.deg2rad(cfg.initial.heading_deg)), qd=qd0)
+    x0 = rs.initial_state(system, cfg.initial.position_ned_m, np.deg2rad(cfg.initial.rpy_deg),
+                          qd=qd0)
     return system, commands, x0
 
 
@@ -282,7 +302,7 @@ def _dataset_from(system, res, out, description: str, q_ref) -> object:
     return time_series_dataset(t, series, coords, attrs={
         "title": "paper 000 ROV with camera platform", "frames":
         "paper 000: RCS X north, Y up, Z east; BCS X forward, Y up, Z starboard",
-        "description": description})
+        "description": description, "tether": int(system.tether is not None)})
 
 
 def case_summary(ds) -> dict:
@@ -309,6 +329,9 @@ def case_summary(ds) -> dict:
         "TE_vertical_offset_range_m": float(np.ptp(rel[:, 1])),
         "max_abs_PMP_roll_rad": float(np.max(np.abs(H_pmp[:, 0]))),
         "max_abs_PMP_trim_rad": float(np.max(np.abs(H_pmp[:, 2]))),
+        # positive = deeper (P_PMP's Y is up); PMP_depth_change_m, its negative (the paper
+        # frame's Y change), is kept until the stored regression fixtures are renamed
+        "depth_change_m": float(P[0, 1] - P[-1, 1]),
         "PMP_depth_change_m": float(P[-1, 1] - P[0, 1]),
         "max_abs_q1_tracking_error_rad": float(np.max(np.abs(q[:, 0]
                                                              - ds["q_cmd"].values[:, 0]))),
@@ -338,7 +361,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     -------
     RunResult
         Dataset with the paper's outputs; summary with the case checks; figures ``fig4``
-        and ``fig6``.
+        of :func:`plot`.
     """
     from seamanip.systems import rov_system as rs
 
@@ -359,13 +382,13 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         return _dataset(system, r, rs.paper000_outputs(system, r, commands), cfg)
 
     if s.method == "adaptive":
-        run = run_loop(plant, x0, T, ctx, to_dataset, dt_out=s.output_dt_s,
+        run = run_loop(plant, x0, T, ctx, to_dataset, dt_out=cfg.outputs.dt_s,
                        method="adaptive", rk_method="DOP853", rtol=s.rtol, atol=s.atol,
                        max_step=0.05, record_outputs=False)
     else:
-        run = run_loop(plant, x0, T, ctx, to_dataset, step_field="simulation.macro_step_s",
-                       step_value=s.macro_step_s, dt_out=s.output_dt_s, method="fixed",
-                       step=s.macro_step_s, record_outputs=False)
+        run = run_loop(plant, x0, T, ctx, to_dataset, step_field="simulation.step_s",
+                       step_value=s.step_s, dt_out=cfg.outputs.dt_s, method="fixed",
+                       step=s.step_s, record_outputs=False)
     res = result(run)
     out = rs.paper000_outputs(system, res, commands)
     ds = _dataset(system, res, out, cfg)
@@ -380,8 +403,30 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     return RunResult(ds, summary, plot(ds), complete=res.complete)
 
 
+def _has_tether(dataset) -> bool:
+    if "tether" in dataset.attrs:
+        return bool(int(dataset.attrs["tether"]))
+    return bool(np.any(dataset["tether_tension"].values != 0.0))
+
+
+def _flat_ylim(ax, y: np.ndarray, pad: float = 1e-3) -> None:
+    """Give a flat curve a visible y-range (matplotlib's would be empty or 1e-16 wide)."""
+    lo, hi = float(np.nanmin(y)), float(np.nanmax(y))
+    if hi - lo < pad:
+        mid = 0.5 * (lo + hi)
+        ax.set_ylim(mid - pad, mid + pad)
+
+
 def plot(dataset) -> dict:
-    """Figures equivalent to paper 000's Fig. 4 (a, b) and Fig. 6 (PMP and TE).
+    """Figures equivalent to paper 000's Fig. 4 (case 1) or Fig. 6 (case 2), and checks.
+
+    Case 1 (no tether) draws ``fig4`` (the camera's Euler angles and coordinates, the
+    paper's Fig. 4), ``fig4c`` (the camera's position relative to the hull against the
+    circle law) and ``motion`` (hull and camera attitude and position); case 2 (tether)
+    draws ``fig6`` (the paper's Fig. 6: the same four panels under tether disturbance),
+    ``tether`` (tension, free length) and ``fig4c``. Angles are unwrapped (the course
+    runs past +-180 deg continuously); positions are in the paper's RCS (X north, Y up,
+    Z east), as changes from the start.
 
     Parameters
     ----------
@@ -391,45 +436,78 @@ def plot(dataset) -> dict:
     Returns
     -------
     dict
-        ``{"fig4": Figure, "fig4c": Figure, "fig6": Figure}`` (``fig4c``: the TE's
-        position relative to the PMP against the corrected circle law and the printed law).
+        Name -> Figure (see above).
     """
     from seamanip.scenarios.kinds._common import headless_pyplot
 
     plt = headless_pyplot()
 
     t = dataset["time"].values
+    tether = _has_tether(dataset)
     lab_a = (r"$\theta$ (roll)", r"$\varphi$ (course)", r"$\psi$ (trim)")
-    lab_p = ("x", "y", "z")
-    H = np.rad2deg(dataset["H_TE"].values)
+    lab_p = ("x (north)", "y (up)", "z (east)")
+    H = np.rad2deg(np.unwrap(dataset["H_TE"].values, axis=0))
     P = dataset["P_TE"].values
+    figs = {}
     fig4, (a, b) = plt.subplots(2, 1, sharex=True, figsize=(8, 6), constrained_layout=True)
     for i in range(3):
         a.plot(t, H[:, i], label=lab_a[i] + r"$_{TE}$")
-        b.plot(t, P[:, i] - P[0, i], label=lab_p[i] + r"$_{TE}$ - " + lab_p[i] + r"$_{TE}(0)$")
+        b.plot(t, P[:, i] - P[0, i], label=lab_p[i])
     a.set_ylabel("TE Euler angles [deg]")
-    a.set_title("a: TE Euler angles")
-    a.legend(loc="upper right")
-    b.set_ylabel("TE coordinates [m]")
+    a.set_title("a: camera (TE) Euler angles, paper 000 angles (course unwrapped)")
+    a.legend(loc="upper right", fontsize=8)
+    b.set_ylabel("TE position change [m]")
     b.set_xlabel("time [s]")
-    b.set_title("b: TE coordinates (change from t = 0, paper RCS, Y up)")
-    b.legend(loc="upper left")
-    fig6, ax = plt.subplots(2, 2, sharex=True, figsize=(11, 6), constrained_layout=True)
-    Hp = np.rad2deg(dataset["H_PMP"].values)
+    b.set_title("b: camera (TE) position from t = 0, paper RCS (x north, y up, z east)")
+    b.legend(loc="upper left", fontsize=8)
+    fig4.suptitle("paper 000 case 2, Fig. 4-style: camera attitude and position"
+                  if tether else "paper 000 case 1 (Fig. 4): camera panning, no disturbances")
+    if not tether:
+        figs["fig4"] = fig4
+    else:
+        plt.close(fig4)
+    fig6, ax = plt.subplots(2, 2, sharex=True, figsize=(11, 6.5), constrained_layout=True)
+    Hp = np.rad2deg(np.unwrap(dataset["H_PMP"].values, axis=0))
     Pp = dataset["P_PMP"].values
     for i in range(3):
         ax[0, 0].plot(t, Hp[:, i], label=lab_a[i])
         ax[0, 1].plot(t, H[:, i], label=lab_a[i])
         ax[1, 0].plot(t, Pp[:, i] - Pp[0, i], label=lab_p[i])
         ax[1, 1].plot(t, P[:, i] - P[0, i], label=lab_p[i])
-    ax[0, 0].set_title("PMP Euler angles [deg]")
-    ax[0, 1].set_title("TE Euler angles [deg]")
-    ax[1, 0].set_title("PMP position change [m]")
-    ax[1, 1].set_title("TE position change [m]")
+    ax[0, 0].set_title("hull (PMP) Euler angles")
+    ax[0, 1].set_title("camera (TE) Euler angles")
+    ax[1, 0].set_title("hull (PMP) position change, RCS (y up)")
+    ax[1, 1].set_title("camera (TE) position change, RCS (y up)")
+    for a_ in ax[0]:
+        a_.set_ylabel("angle [deg]")
+    for a_ in ax[1]:
+        a_.set_ylabel("position change [m]")
+        a_.set_xlabel("time [s]")
     for a_ in ax.ravel():
         a_.legend(loc="best", fontsize=8)
-    for a_ in ax[1]:
-        a_.set_xlabel("time [s]")
+    if tether:
+        fig6.suptitle("paper 000 case 2 (Fig. 6): hull and camera under tether disturbance")
+        figs["fig6"] = fig6
+        figt, axt = plt.subplots(2, 1, sharex=True, figsize=(8, 5.5), constrained_layout=True)
+        axt[0].plot(t, dataset["tether_tension"].values)
+        axt[0].set_ylabel("tension [N]")
+        axt[0].set_title("tether tension at the vehicle (running end)")
+        if "L_T" in dataset:
+            axt[1].plot(t, dataset["L_T"].values)
+            axt[1].set_ylabel("free length L_T [m]")
+            axt[1].set_title("free tether length (winch keeping it)")
+            _flat_ylim(axt[1], dataset["L_T"].values, 0.01)
+        else:
+            d = Pp[:, 1] - Pp[0, 1]
+            axt[1].plot(t, -d)
+            axt[1].set_ylabel("depth change [m] (+ deeper)")
+            axt[1].set_title("hull depth change (the tether's weight pulls it down)")
+        axt[1].set_xlabel("time [s]")
+        figt.suptitle("paper 000 case 2: the tether")
+        figs["tether"] = figt
+    else:
+        fig6.suptitle("paper 000 case 1: hull and camera motion")
+        figs["motion"] = fig6
     # the analytic check of Fig. 4b: TE relative to the PMP in its BCS against the circle
     from seamanip.systems.rmp import paper000_circle_law, paper000_printed_law, paper000_rmp
 
@@ -438,22 +516,28 @@ def plot(dataset) -> dict:
     rel = dataset["P_TE_rel"].values
     law = paper000_circle_law(geo, q1)
     printed = paper000_printed_law(geo, q1, horizontal_rho=True)
-    fig4c, axc = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
-    for i, c in ((0, "C0"), (1, "C1"), (2, "C2")):
-        axc[0].plot(t, rel[:, i], color=c, label=lab_p[i] + " (simulated)")
+    fig4c, axc = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
+    lab_b = ("x (forward)", "y (up)", "z (starboard)")
+    for i, c in ((0, "C0"), (2, "C2")):  # y (up) is constant: stated in the title
+        axc[0].plot(t, rel[:, i], color=c, label=lab_b[i] + " simulated")
         axc[0].plot(t, law[:, i], "--", color="k", lw=0.8)
     axc[0].plot(t, printed[:, 0], ":", color="C3", label="x, printed law (horizontal rho)")
     axc[0].plot(t, printed[:, 2], ":", color="C4", label="z, printed law (horizontal rho)")
     axc[0].set_xlabel("time [s]")
     axc[0].set_ylabel("TE position in the BCS [m]")
-    axc[0].set_title("TE relative to the PMP (dashed: corrected circle law)")
-    axc[0].legend(fontsize=7)
+    y = rel[:, 1]
+    axc[0].set_title(f"camera relative to the hull, BCS (dashed: circle law)\n"
+                     f"y (up) = {np.mean(y):.4g} m, range {np.ptp(y):.2g} m (not drawn)")
+    axc[0].legend(fontsize=7, loc="best")
     axc[1].plot(rel[:, 0], rel[:, 2], label="simulated")
     axc[1].plot(law[:, 0], law[:, 2], "--k", lw=0.8, label="circle about joint 1")
     axc[1].plot(printed[:, 0], printed[:, 2], ":", color="C3", label="printed law")
     axc[1].plot([geo.chain.joints[0].a], [0.0], "k+", ms=10, label="joint 1 axis")
-    axc[1].set_aspect("equal")
-    axc[1].set_xlabel("x_BCS [m]")
-    axc[1].set_ylabel("z_BCS [m]")
-    axc[1].legend(fontsize=7)
-    return {"fig4": fig4, "fig4c": fig4c, "fig6": fig6}
+    axc[1].set_aspect("equal", adjustable="datalim")
+    axc[1].set_xlabel("x_BCS (forward) [m]")
+    axc[1].set_ylabel("z_BCS (starboard) [m]")
+    axc[1].set_title("camera path seen from above the hull (BCS x-z plane)")
+    axc[1].legend(fontsize=7, loc="best")
+    fig4c.suptitle("check of Fig. 4b: the camera moves on a circle about joint 1")
+    figs["fig4c"] = fig4c
+    return figs

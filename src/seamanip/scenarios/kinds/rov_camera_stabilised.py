@@ -38,15 +38,29 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
+from seamanip.scenarios.vocabulary import Outputs, Renamed
 from seamanip.sim.results import time_series_dataset
+
+#: keys of earlier versions (:mod:`seamanip.scenarios.vocabulary`)
+RENAMED = {
+    "vehicle.rho_kg_m3": Renamed("environment.rho_kg_m3"),
+    "initial.heading_deg": Renamed("initial.rpy_deg", "[0.0, 0.0, heading_deg]"),
+    "simulation.output_dt_s": Renamed("outputs.dt_s"),
+    "simulation.macro_step_s": Renamed("simulation.step_s"),
+}
 
 
 class Vehicle(ScenarioModel):
     """Paper 000's vehicle with the platform (re-balanced hull)."""
 
-    rho_kg_m3: PositiveFloat = param(1025.0, unit="kg m-3", description="water density")
     surge_command: FiniteFloat = param(0.2, unit="1", description="paper's u_l = -u_r: the "
                                        "open-loop surge thrust is that of these signals")
+
+
+class Environment(ScenarioModel):
+    """The water."""
+
+    rho_kg_m3: PositiveFloat = param(1025.0, unit="kg m-3", description="water density")
 
 
 class Tether(ScenarioModel):
@@ -63,7 +77,9 @@ class Initial(ScenarioModel):
 
     position_ned_m: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = param(
         (40.0, 0.0, 60.0), unit="m", description="hull origin, NED")
-    heading_deg: FiniteFloat = param(0.0, unit="degree", description="hull yaw (NED)")
+    rpy_deg: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = param(
+        (0.0, 0.0, 0.0), unit="deg", description="hull ZYX roll, pitch, yaw (NED/FRD); the "
+        "autopilot holds this yaw")
 
 
 class AutopilotCfg(ScenarioModel):
@@ -106,8 +122,7 @@ class Simulation(ScenarioModel):
     """Fixed-step multirate integration."""
 
     duration_s: Duration = param(60.0, unit="s", description="simulated time")
-    output_dt_s: TimeStep = param(0.1, unit="s", description="output sampling")
-    macro_step_s: TimeStep = param(0.01, unit="s", description="macro step = base tick")
+    step_s: TimeStep = param(0.01, unit="s", description="macro step = base tick")
 
 
 class Config(ScenarioModel):
@@ -116,32 +131,33 @@ class Config(ScenarioModel):
     kind: Literal["rov_camera_stabilised"] = "rov_camera_stabilised"
     description: str = ""
     vehicle: Vehicle = Vehicle()
+    environment: Environment = Environment()
     tether: Tether = Tether()
     initial: Initial = Initial()
     autopilot: AutopilotCfg = AutopilotCfg()
     stabiliser: Stabiliser = Stabiliser()
     sensors: Sensors = Sensors()
     simulation: Simulation = Simulation()
+    outputs: Outputs = Outputs()
 
     @model_validator(mode="after")
     def _consistent(self) -> Config:
         s = self.simulation
-        if s.macro_step_s > 0.015:
+        if s.step_s > 0.015:
             raise scenario_error("macro step beyond the RK4 stability of the thruster modes",
-                                 "macro_step_s <= 0.015", "simulation.macro_step_s",
-                                 s.macro_step_s)
+                                 "step_s <= 0.015", "simulation.step_s", s.step_s)
         for name, r in (("autopilot.rate_hz", self.autopilot.rate_hz),
                         ("stabiliser.rate_hz", self.stabiliser.rate_hz)):
-            k = 1.0 / (r * s.macro_step_s)
+            k = 1.0 / (r * s.step_s)
             if abs(k - round(k)) > 1e-9 or round(k) < 1:
                 raise scenario_error("controller rate not an integer fraction of the tick "
-                                     "rate 1/macro_step_s", "rate = 1 / (k macro_step_s)",
+                                     "rate 1/step_s", "rate = 1 / (k step_s)",
                                      name, r)
-        n = s.output_dt_s / s.macro_step_s
+        n = self.outputs.dt_s / s.step_s
         if abs(n - round(n)) > 1e-9 * n:
             raise scenario_error("output step not a multiple of the macro step",
-                                 "output_dt_s = k * macro_step_s", "simulation.output_dt_s",
-                                 s.output_dt_s)
+                                 "outputs.dt_s = k * simulation.step_s", "outputs.dt_s",
+                                 self.outputs.dt_s)
         if abs(self.vehicle.surge_command) > 1.0:
             raise scenario_error("thruster signal out of range", "-1 <= u <= 1",
                                  "vehicle.surge_command", self.vehicle.surge_command)
@@ -168,24 +184,24 @@ def build(cfg: Config):
 
     system = rs.paper000_system(tether=cfg.tether.enabled, lock_roll_trim=False,
                                 tether_segments=cfg.tether.segments,
-                                tether_top=cfg.tether.top_ned_m, rho=cfg.vehicle.rho_kg_m3)
-    x0 = rs.initial_state(system, cfg.initial.position_ned_m,
-                          (0.0, 0.0, np.deg2rad(cfg.initial.heading_deg)))
+                                tether_top=cfg.tether.top_ned_m, rho=cfg.environment.rho_kg_m3)
+    x0 = rs.initial_state(system, cfg.initial.position_ned_m, np.deg2rad(cfg.initial.rpy_deg))
     rov = system.hull.rov
     u = cfg.vehicle.surge_command
-    t_l = thruster_steady_state(rov.thrusters[0], u, 0.0, cfg.vehicle.rho_kg_m3)["thrust_N"]
-    t_r = thruster_steady_state(rov.thrusters[1], -u, 0.0, cfg.vehicle.rho_kg_m3)["thrust_N"]
+    rho = cfg.environment.rho_kg_m3
+    t_l = thruster_steady_state(rov.thrusters[0], u, 0.0, rho)["thrust_N"]
+    t_r = thruster_steady_state(rov.thrusters[1], -u, 0.0, rho)["thrust_N"]
     M = rov.M.diagonal()
     a, st = cfg.autopilot, cfg.stabiliser
 
     def controllers(lock: bool) -> list:
         out = []
         if a.enabled:
-            loops = [AxisLoop("heading", np.deg2rad(cfg.initial.heading_deg),
+            loops = [AxisLoop("heading", np.deg2rad(cfg.initial.rpy_deg[2]),
                               pid_from_poles(M[5], a.heading_omega_rad_s, 1.0, 10.0)),
                      AxisLoop("down", cfg.initial.position_ned_m[2],
                               pid_from_poles(M[2], a.depth_omega_rad_s, 1.0, 10.0))]
-            out.append(Autopilot(rov, cfg.vehicle.rho_kg_m3, loops, ("surge", "heave", "yaw"),
+            out.append(Autopilot(rov, rho, loops, ("surge", "heave", "yaw"),
                                  rate_hz=a.rate_hz, buoyancy_feedforward=False,
                                  tau_bias={"surge": t_l + t_r}))
         out.append(CameraStabiliser(system, rate_hz=st.rate_hz, kp=st.kp_V_rad,
@@ -267,7 +283,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
 
         runs[case] = simulate_rov_system(
             system, x0, controllers(case == "locked"), T, _sensors(cfg),
-            macro_step=s.macro_step_s, dt_out=s.output_dt_s, seed=cfg.sensors.seed,
+            macro_step=s.step_s, dt_out=cfg.outputs.dt_s, seed=cfg.sensors.seed,
             progress=prog, should_stop=ctx.should_stop)
         walls[case] = time.perf_counter() - w0
         if not runs[case].complete:
@@ -341,23 +357,31 @@ def plot(dataset) -> dict:
     plt = headless_pyplot()
 
     t = dataset["time"].values
-    fig, ax = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
+    # each case's error on its own scale (the stabilised one is ~40x smaller); the hull rows
+    # share theirs
+    fig, ax = plt.subplots(2, 2, figsize=(12, 7.5), sharex=True, constrained_layout=True)
+    ax[1, 1].sharey(ax[1, 0])
     cases = [c for c in ("locked", "stabilised") if f"camera_error_{c}" in dataset]
     for j, case in enumerate(cases):
         e = np.rad2deg(dataset[f"camera_error_{case}"].values)
         a = np.rad2deg(dataset[f"camera_error_angle_{case}"].values)
-        for k, lab in enumerate(("x (N)", "y (E)", "z (D)")):
+        for k, lab in enumerate(("north", "east", "down")):
             ax[0, j].plot(t, e[:, k], lw=0.9, label=f"error about {lab}")
         ax[0, j].plot(t, a, "k", lw=1.2, label="error angle")
         rms = np.sqrt(np.mean(a**2))
-        ax[0, j].set_title(f"camera attitude error, platform {case} (RMS {rms:.3g} deg)")
-        ax[0, j].set_ylabel("deg")
-        ax[0, j].legend(fontsize=7, loc="upper right")
+        ax[0, j].set_title(f"camera error, platform {case}\n(RMS {rms:.3g} deg)")
+        ax[0, j].set_ylabel("camera attitude error [deg]")
         rpy = np.rad2deg(np.unwrap(dataset[f"hull_rpy_{case}"].values, axis=0))
         for k, lab in enumerate(("roll", "pitch", "yaw")):
             ax[1, j].plot(t, rpy[:, k], lw=0.9, label=f"hull {lab}")
+        ax[1, j].set_title(f"hull attitude, platform {case} (ZYX, yaw unwrapped)")
         ax[1, j].set_xlabel("time [s]")
-        ax[1, j].set_ylabel("deg")
-        ax[1, j].legend(fontsize=7, loc="upper right")
-    fig.tight_layout()
+        ax[1, j].set_ylabel("hull angle [deg]")
+    # one legend per row, outside the data (below the figure's panels)
+    for r in range(2):
+        h, lab = ax[r, 0].get_legend_handles_labels()
+        ax[r, -1].legend(h, lab, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                         borderaxespad=0.0)
+    fig.suptitle("camera stabilisation on the tethered ROV: world-frame error of the camera "
+                 "(NED axes)")
     return {"stabilisation": fig}

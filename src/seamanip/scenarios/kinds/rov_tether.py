@@ -11,11 +11,11 @@ to a target free length) while the thrusters drive the vehicle away.
 
 The run starts from rest with the tether in static equilibrium for the initial vehicle
 position (:func:`seamanip.tether.statics.solve_static`). Vehicle and winch drum advance
-with RK4 at ``simulation.coupling_dt_s`` (default 10 ms), the tether is sub-stepped inside
+with RK4 at ``simulation.step_s`` (default 10 ms), the tether is sub-stepped inside
 each coupling step by the compiled RK4 loop at its automatic step
 (:func:`seamanip.tether.payout.payout_dt`) along the cubic Hermite path of the attachment
 point, and returns its average end force (the multirate scheme of
-:mod:`seamanip.tether.payout`, second order in the coupling step); ``coupling_dt_s = 0``
+:mod:`seamanip.tether.payout`, second order in the coupling step); ``step_s = 0``
 integrates all three together at the tether's step (single rate).
 """
 
@@ -40,6 +40,8 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
+from seamanip.scenarios.vocabulary import Outputs as _Outputs
+from seamanip.scenarios.vocabulary import Renamed
 from seamanip.sim.results import time_series_dataset
 from seamanip.tether.lumped_mass import LineProperties, TetherInputs, TetherModel
 from seamanip.tether.payout import AttachedBody, simulate_payout, winch_model
@@ -49,13 +51,25 @@ from seamanip.vehicles import rov as rv
 
 _DOFS = Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]
 
+#: keys of earlier versions (:mod:`seamanip.scenarios.vocabulary`)
+RENAMED = {
+    "rho_kg_m3": Renamed("environment.rho_kg_m3"),
+    "tether.n_segments": Renamed("tether.segments"),
+    "winch.position_ned_m": Renamed("tether.top_ned_m"),
+    "initial.yaw_deg": Renamed("initial.rpy_deg", "[0.0, 0.0, yaw_deg]"),
+    "initial.heading_deg": Renamed("initial.rpy_deg", "[0.0, 0.0, heading_deg]"),
+    "simulation.output_dt_s": Renamed("outputs.dt_s"),
+    "simulation.coupling_dt_s": Renamed("simulation.step_s"),
+    "simulation.locked_dofs": Renamed("vehicle.locked_dofs"),
+}
+
 
 class Tether(ScenarioModel):
     """Tether properties (defaults: a 15 mm umbilical, see LineProperties)."""
 
     length_m: PositiveFloat = param(100.0, unit="m", description="initial free length "
                                     "(paper 000 Table 2: 100 m)")
-    n_segments: PositiveInt = param(50, unit="1", description="number of segments")
+    segments: PositiveInt = param(50, unit="1", description="number of segments")
     diameter_m: PositiveFloat = param(0.015, unit="m", description="hydrodynamic diameter")
     mass_per_length_kg_m: PositiveFloat = param(0.25, unit="kg m-1",
                                                 description="mass per length in air")
@@ -66,13 +80,13 @@ class Tether(ScenarioModel):
     Cd_tangential: NonNegativeFloat = param(0.008, unit="1",
                                             description="tangential drag coefficient (pi d)")
     Ca_normal: NonNegativeFloat = param(1.0, unit="1", description="normal added mass coeff.")
+    top_ned_m: Vector3 = param((0.0, 0.0, 0.0), unit="m",
+                               description="top of the tether (the fixed winch point), NED")
 
 
 class WinchSection(ScenarioModel):
-    """Winch at the top end."""
+    """Winch at the top end (at ``tether.top_ned_m``)."""
 
-    position_ned_m: Vector3 = param((0.0, 0.0, 0.0), unit="m",
-                                    description="fixed winch point (top of the tether), NED")
     payout_m: FiniteFloat = param(20.0, unit="m",
                                   description="length to pay out (negative: haul in)")
     gear_ratio: PositiveFloat = param(30.0, unit="1", description="motor / drum speed")
@@ -87,8 +101,9 @@ class Initial(ScenarioModel):
 
     position_ned_m: Vector3 = param((60.0, 0.0, 50.0), unit="m",
                                     description="NED position of the vehicle origin")
-    yaw_deg: FiniteFloat = param(0.0, unit="deg", description="heading (0 = north, away "
-                                 "from the winch for a vehicle north of it)")
+    rpy_deg: Vector3 = param((0.0, 0.0, 0.0), unit="deg",
+                             description="internal ZYX roll, pitch, yaw (yaw 0 = north, away "
+                             "from the winch for a vehicle north of it)")
 
 
 class Control(ScenarioModel):
@@ -102,15 +117,31 @@ class Simulation(ScenarioModel):
     """Run settings."""
 
     duration_s: Duration = param(60.0, unit="s", description="simulated time")
-    output_dt_s: TimeStep = param(0.2, unit="s", description="output interval")
-    locked_dofs: tuple[_DOFS, ...] = param(
-        ("roll", "pitch"), description="hull DOFs held at zero (the free paper-000 hull "
-        "trims 68 deg nose-up, see vehicles.catalogue)")
-    coupling_dt_s: NonNegativeFloat = param(
+    step_s: NonNegativeFloat = param(
         0.01, unit="s", description="multirate coupling step of vehicle and winch drum "
         "(the tether is sub-stepped inside it at its stable step; RK4 on the vehicle's "
         "thruster-motor mode, -154 1/s, needs < 18 ms); 0: single rate, all at the "
         "tether's step")
+
+
+class Vehicle(ScenarioModel):
+    """Paper 000's vehicle (its Table 2)."""
+
+    locked_dofs: tuple[_DOFS, ...] = param(
+        ("roll", "pitch"), description="hull DOFs held at zero (the free paper-000 hull "
+        "trims 68 deg nose-up, see vehicles.catalogue)")
+
+
+class Environment(ScenarioModel):
+    """The water."""
+
+    rho_kg_m3: PositiveFloat = param(1025.0, unit="kg m-3", description="water density")
+
+
+class Outputs(_Outputs):
+    """What a run writes, and how often."""
+
+    dt_s: TimeStep = param(0.2, unit="s", description="output sample interval")
 
 
 class Config(ScenarioModel):
@@ -118,12 +149,14 @@ class Config(ScenarioModel):
 
     kind: Literal["rov_tether_payout"] = "rov_tether_payout"
     description: str = ""
-    rho_kg_m3: PositiveFloat = param(1025.0, unit="kg m-3", description="water density")
+    vehicle: Vehicle = Vehicle()
+    environment: Environment = Environment()
     tether: Tether = Tether()
     winch: WinchSection = WinchSection()
     initial: Initial = Initial()
     control: Control = Control()
     simulation: Simulation = Simulation()
+    outputs: Outputs = Outputs()
 
     @model_validator(mode="after")
     def _check(self) -> Config:
@@ -134,14 +167,14 @@ class Config(ScenarioModel):
             if abs(u) > 1:
                 raise scenario_error("command out of range", "-1 <= u <= 1",
                                      f"control.u[{j}]", u)
-        if self.tether.n_segments < 2:
-            raise scenario_error("too few segments", ">= 2", "tether.n_segments",
-                                 self.tether.n_segments)
+        if self.tether.segments < 2:
+            raise scenario_error("too few segments", ">= 2", "tether.segments",
+                                 self.tether.segments)
         if self.tether.length_m + self.winch.payout_m <= 2 * self.tether.length_m / \
-                self.tether.n_segments:
+                self.tether.segments:
             raise scenario_error("hauls in the whole tether", "length_m + payout_m > 2 l_seg",
                                  "winch.payout_m", self.winch.payout_m)
-        d = np.subtract(self.initial.position_ned_m, self.winch.position_ned_m)
+        d = np.subtract(self.initial.position_ned_m, self.tether.top_ned_m)
         if np.linalg.norm(d) >= self.tether.length_m:
             raise scenario_error("vehicle out of reach of the tether",
                                  "distance to the winch < length_m",
@@ -166,15 +199,15 @@ def build(cfg: Config) -> tuple[rv.RovModel, TetherModel, Winch]:
     winch : Winch
         The surface winch.
     """
-    vm = rv.RovModel(cat.paper000_rov(rho=cfg.rho_kg_m3),
-                     env=rv.Environment(rho=cfg.rho_kg_m3),
-                     locked_dofs=tuple(cfg.simulation.locked_dofs))
+    rho = cfg.environment.rho_kg_m3
+    vm = rv.RovModel(cat.paper000_rov(rho=rho), env=rv.Environment(rho=rho),
+                     locked_dofs=tuple(cfg.vehicle.locked_dofs))
     t = cfg.tether
     line = LineProperties(diameter=t.diameter_m, mass_per_length=t.mass_per_length_kg_m,
                           EA=t.EA_N, damping_ratio=t.damping_ratio, Cd_n=t.Cd_normal,
                           Cd_t=t.Cd_tangential, Ca_n=t.Ca_normal, Ca_t=0.0)
-    tm = winch_model(TetherModel(line=line, n_segments=t.n_segments, length=t.length_m,
-                                 rho_water=cfg.rho_kg_m3))
+    tm = winch_model(TetherModel(line=line, n_segments=t.segments, length=t.length_m,
+                                 rho_water=rho))
     w = cfg.winch
     winch = Winch(gear_ratio=w.gear_ratio, drum_radius=w.drum_radius_m,
                   drum_inertia=w.drum_inertia_kg_m2, omega_max=w.max_drum_speed_rad_s)
@@ -216,10 +249,9 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     vm, tm, winch = build(cfg)
     u = np.array(cfg.control.u, dtype=float)
     ini = cfg.initial
-    x0 = rv.initial_state(vm, position=ini.position_ned_m,
-                          rpy=(0.0, 0.0, np.deg2rad(ini.yaw_deg)))
+    x0 = rv.initial_state(vm, position=ini.position_ned_m, rpy=np.deg2rad(ini.rpy_deg))
     body = _body(vm, u, x0)
-    top = np.array(cfg.winch.position_ned_m, dtype=float)
+    top = np.array(cfg.tether.top_ned_m, dtype=float)
     p0, _ = body.attach(x0)
     L0 = cfg.tether.length_m
     from seamanip.scenarios.base import ScenarioInputError, SimulationError
@@ -232,7 +264,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             "tether.EA_N", value=cfg.tether.EA_N,
             allowed="a stiffness, length and start position with a static catenary") from None
     target = L0 + cfg.winch.payout_m
-    H = cfg.simulation.coupling_dt_s
+    H = cfg.simulation.step_s
     if H:  # the drum is stepped by RK4 at the coupling step: its own mode bounds it
         from seamanip.actuators.winch import winch_rhs
         from seamanip.sim.stability import rk4_step_bound
@@ -245,23 +277,23 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         if H > bound:
             raise SimulationError(
                 f"coupling step {H:.4g} s is above the RK4 stability of the winch drum mode "
-                f"(|lambda| = {lam:.0f} 1/s)", "simulation.coupling_dt_s", value=H,
+                f"(|lambda| = {lam:.0f} 1/s)", "simulation.step_s", value=H,
                 allowed=f"<= {bound:.4g} s")
     duration = min(cfg.simulation.duration_s, 4.0) if ctx.quick else cfg.simulation.duration_s
-    n_out = max(1, int(round(duration / cfg.simulation.output_dt_s)))
-    t = np.linspace(0.0, n_out * cfg.simulation.output_dt_s, n_out + 1)
+    n_out = max(1, int(round(duration / cfg.outputs.dt_s)))
+    t = np.linspace(0.0, n_out * cfg.outputs.dt_s, n_out + 1)
     ctx.progress(0.0, "tether static equilibrium solved")
     try:
         runr = simulate_payout(tm, winch, sol.y, [0.0, L0, 0.0], t,
                                lambda _t: TetherInputs(top_pos=top),
                                lambda _t: WinchCommand("length", target),
                                should_stop=ctx.should_stop, body=body,
-                               coupling_dt=cfg.simulation.coupling_dt_s or None)
+                               coupling_dt=cfg.simulation.step_s or None)
     except RuntimeError as e:
         if "non-finite" not in str(e):
             raise
-        raise SimulationError(f"the run diverged: {e}", "simulation.coupling_dt_s",
-                              value=cfg.simulation.coupling_dt_s,
+        raise SimulationError(f"the run diverged: {e}", "simulation.step_s",
+                              value=cfg.simulation.step_s,
                               allowed="a smaller coupling step") from None
     ctx.progress(1.0, "done")
     t = runr.t
@@ -285,17 +317,18 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             "winch_speed": (runr.omega, "rad s-1", "drum speed (positive paying out)"),
             "payout_speed": (winch.drum_radius * runr.omega, "m s-1", "L_T' = R omega"),
             "vehicle_position_ned": (X[:, :3], "m", "vehicle origin, NED", ("time", "axis")),
-            "vehicle_rpy": (rpy, "rad", "vehicle roll, pitch, yaw (ZYX)", ("time", "axis")),
+            "vehicle_rpy": (rpy, "rad", "vehicle roll, pitch, yaw (ZYX)", ("time", "angle")),
             "tether_force_ned": (runr.bottom_force, "N",
                                  "force of the tether on the vehicle, NED", ("time", "axis")),
             "T_T": (np.concatenate([F_T, M_T], axis=1), "N | N m",
                     "paper 000 T_T = [-F_n; -r_T x F_n] in body FRD axes", ("time", "dof")),
         },
         coords={"axis": (np.array(["x", "y", "z"]), "1", "component"),
+                "angle": (np.array(["roll", "pitch", "yaw"]), "1", "ZYX Euler angle"),
                 "node": (np.arange(n_nodes), "1", "node index from the winch"),
                 "dof": (np.array(list(rv.DOF_NAMES)), "1", "body DOF")},
         attrs={"vehicle": vm.rov.name, "dt_s": runr.dt,
-               "coupling_dt_s": float(cfg.simulation.coupling_dt_s),
+               "coupling_dt_s": float(cfg.simulation.step_s),
                "locked_dofs": ",".join(rv.DOF_NAMES[i] for i in vm.locked_dofs) or "none"},
     )
     pos = X[:, :3]
@@ -312,6 +345,73 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         "vehicle_travel_m": float(np.linalg.norm(pos[-1] - pos[0])),
         "vehicle_depth_change_m": float(pos[-1, 2] - pos[0, 2]),
         "time_step_s": float(runr.dt),
-        "coupling_step_s": float(cfg.simulation.coupling_dt_s or runr.dt),
+        "coupling_step_s": float(cfg.simulation.step_s or runr.dt),
     }
     return RunResult(ds, summary, {}, complete=len(t) == n_out + 1)
+
+
+def plot(dataset) -> dict:
+    """Figures ``payout`` (tensions, length, vehicle motion) and ``tether_shape``.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        As returned by :func:`run` (or read back from ``results.nc``).
+
+    Returns
+    -------
+    dict
+        ``{"payout": Figure, "tether_shape": Figure}``.
+    """
+    from seamanip.scenarios.kinds._common import headless_pyplot
+
+    plt = headless_pyplot()
+    t = dataset["time"].values
+    fig, ax = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True, constrained_layout=True)
+    ax[0, 0].plot(t, dataset["tension_winch"].values, label="at the winch")
+    ax[0, 0].plot(t, dataset["tension_vehicle"].values, label="at the vehicle")
+    ax[0, 0].set_ylabel("tether tension [N]")
+    ax[0, 0].set_title("tether tension")
+    ax[0, 0].legend(loc="best", fontsize=8)
+    a = ax[0, 1]
+    a.plot(t, dataset["free_length"].values, "C0")
+    a.set_ylabel("free length L_T [m]", color="C0")
+    a.set_title("winch: free length and payout speed")
+    b = a.twinx()
+    b.plot(t, dataset["payout_speed"].values, "C1", lw=0.9)
+    b.set_ylabel("payout speed [m/s]", color="C1")
+    pos = dataset["vehicle_position_ned"].values
+    for j, lab in enumerate(("north", "east", "depth (down)")):
+        ax[1, 0].plot(t, pos[:, j] - pos[0, j], label=lab)
+    ax[1, 0].set_ylabel("vehicle position change [m]")
+    ax[1, 0].set_title("vehicle position from its start (NED: depth positive down)")
+    ax[1, 0].legend(loc="best", fontsize=8)
+    rpy = np.rad2deg(np.unwrap(dataset["vehicle_rpy"].values, axis=0))
+    for j, lab in enumerate(("roll", "pitch", "yaw")):
+        ax[1, 1].plot(t, rpy[:, j], label=lab)
+    ax[1, 1].set_ylabel("vehicle attitude [deg]")
+    ax[1, 1].set_title("vehicle roll, pitch, yaw (ZYX, yaw unwrapped)")
+    ax[1, 1].legend(loc="best", fontsize=8)
+    for x in ax[1]:
+        x.set_xlabel("time [s]")
+    fig.suptitle("winch paying out: tether tension, length and the vehicle's motion")
+
+    nodes = dataset["tether_nodes_ned"].values
+    fig2, ax2 = plt.subplots(figsize=(9, 5.5), constrained_layout=True)
+    picks = np.unique(np.linspace(0, t.size - 1, 5).round().astype(int))
+    cmap = plt.get_cmap("viridis")
+    for k, i in enumerate(picks):
+        p = nodes[i]
+        p = p[np.all(np.isfinite(p), axis=1)]
+        horiz = np.hypot(p[:, 0] - p[0, 0], p[:, 1] - p[0, 1])
+        ax2.plot(horiz, p[:, 2], "-", color=cmap(k / max(len(picks) - 1, 1)),
+                 label=f"t = {t[i]:.1f} s ({len(p) - 1} segments)")
+        ax2.plot(horiz[-1:], p[-1:, 2], "o", color=cmap(k / max(len(picks) - 1, 1)))
+    ax2.plot([0.0], [nodes[0, 0, 2]], "ks", label="winch")
+    ax2.invert_yaxis()
+    ax2.set_xlabel("horizontal distance from the winch [m]")
+    ax2.set_ylabel("depth [m] (down)")
+    ax2.set_title("tether shape in the vertical plane through the winch (dots: the vehicle)")
+    ax2.legend(loc="best", fontsize=8)
+    ax2.grid(alpha=0.3)
+    return {"payout": fig, "tether_shape": fig2}

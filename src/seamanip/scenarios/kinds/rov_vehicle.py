@@ -32,11 +32,22 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
+from seamanip.scenarios.vocabulary import Outputs, Renamed
 from seamanip.sim.results import time_series_dataset
 from seamanip.vehicles import catalogue as cat
 from seamanip.vehicles import rov as rv
 
 _DOFS = Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]
+
+#: keys of earlier versions (:mod:`seamanip.scenarios.vocabulary`)
+RENAMED = {
+    "simulation.output_dt_s": Renamed("outputs.dt_s"),
+    "simulation.locked_dofs": Renamed("vehicle.locked_dofs"),
+    "initial.heading_deg": Renamed("initial.rpy_deg", "[0.0, 0.0, heading_deg]"),
+    "initial.yaw_deg": Renamed("initial.rpy_deg", "[0.0, 0.0, yaw_deg]"),
+    "vehicle.rho_kg_m3": Renamed("environment.rho_kg_m3"),
+    "rho_kg_m3": Renamed("environment.rho_kg_m3"),
+}
 
 
 class ThrusterSpec(ScenarioModel):
@@ -72,6 +83,8 @@ class Vehicle(ScenarioModel):
         None, unit="N s2 m-2 / N m s2", description="override: 6 quadratic damping coefficients")
     thrusters: tuple[ThrusterSpec, ...] | None = param(
         None, description="override: thruster layout ([[vehicle.thrusters]] tables)")
+    locked_dofs: tuple[_DOFS, ...] = param(
+        ("roll", "pitch"), description="hull DOFs held at zero (paper 000 case 1: roll, pitch)")
 
     @model_validator(mode="after")
     def _six(self) -> Vehicle:
@@ -132,19 +145,44 @@ class Control(ScenarioModel):
         description="command per thruster in [-1, 1] (paper000: [left, right, vertical])")
 
 
+class AutopilotSection(ScenarioModel):
+    """Heading and depth autopilot on the thrusters (the assembly kind's heading_depth).
+
+    :func:`seamanip.control.autopilots.heading_depth_autopilot`: depth and heading loops
+    (and roll / pitch held level on a vehicle with six or more thrusters, e.g. the
+    BlueROV2 Heavy) write every thruster's signal; ``control.u`` is then only the signal
+    held until the first tick.
+    """
+
+    enabled: bool = param(False, description="hold heading and depth")
+    heading_deg: FiniteFloat | None = param(
+        None, unit="deg", description="heading set-point, NED yaw (default: the start yaw)")
+    depth_m: FiniteFloat | None = param(
+        None, unit="m", description="depth set-point, positive down (default: the start "
+        "depth)")
+    surge_force_N: FiniteFloat = param(0.0, unit="N",
+                                       description="open-loop surge force added to the demand")
+    rate_hz: PositiveFloat = param(20.0, unit="Hz", description="sampling rate")
+    bandwidth_rad_s: PositiveFloat = param(0.6, unit="rad s-1",
+                                           description="heading and depth loop bandwidth")
+    attitude_bandwidth_rad_s: PositiveFloat = param(
+        2.0, unit="rad s-1", description="roll and pitch loop bandwidth (six or more "
+        "thrusters)")
+
+
 class Simulation(ScenarioModel):
     """Integration settings."""
 
     duration_s: Duration = param(60.0, unit="s", description="simulated time")
-    output_dt_s: TimeStep = param(0.1, unit="s", description="output sample interval")
-    method: Literal["lsoda", "radau", "bdf", "dop853", "rk45"] = param(
-        "lsoda", description="scipy solve_ivp method (thruster motors are stiff: lsoda/radau)")
+    method: Literal["lsoda", "radau", "bdf", "dop853", "rk45", "rk4"] = param(
+        "lsoda", description="scipy solve_ivp method (thruster motors are stiff: lsoda/radau),"
+        " or rk4 at step_s (needed by the autopilot)")
+    step_s: TimeStep = param(0.0025, unit="s", description="rk4: fixed step (at most the "
+                             "vehicle's stable step; the thruster motors bound it)")
     rtol: PositiveFloat = param(1e-7, unit="1", description="relative tolerance")
     atol: PositiveFloat = param(1e-9, unit="1", description="absolute tolerance")
     electrical: Literal["quasi_static", "dynamic"] = param(
         "quasi_static", description="armature current algebraic (L->0) or a state")
-    locked_dofs: tuple[_DOFS, ...] = param(
-        ("roll", "pitch"), description="hull DOFs held at zero (paper 000 case 1: roll, pitch)")
 
 
 class Config(ScenarioModel):
@@ -156,7 +194,9 @@ class Config(ScenarioModel):
     environment: Environment = Environment()
     initial: Initial = Initial()
     control: Control = Control()
+    autopilot: AutopilotSection = AutopilotSection()
     simulation: Simulation = Simulation()
+    outputs: Outputs = Outputs()
 
     @model_validator(mode="after")
     def _consistent(self) -> Config:
@@ -171,15 +211,32 @@ class Config(ScenarioModel):
         if len(self.initial.nu) != 6:
             raise scenario_error("need 6 values", "[u, v, w, p, q, r]", "initial.nu",
                                  list(self.initial.nu))
-        for d in self.simulation.locked_dofs:
+        for d in self.vehicle.locked_dofs:
             i = rv.DOF_NAMES.index(d)
             if self.initial.nu[i] != 0.0:
                 raise scenario_error("locked DOF must start at rest", "0",
                                      f"initial.nu[{i}] ({d})", self.initial.nu[i])
-        if self.simulation.output_dt_s > self.simulation.duration_s:
+        if self.autopilot.enabled and self.simulation.method != "rk4":
+            raise scenario_error("the autopilot runs at fixed steps between its ticks",
+                                 "method = 'rk4' (with step_s)", "simulation.method",
+                                 self.simulation.method)
+        if self.simulation.method == "rk4":
+            s = self.simulation
+            for name, step in (("outputs.dt_s", self.outputs.dt_s),
+                               ("autopilot.rate_hz", 1.0 / self.autopilot.rate_hz)):
+                if name.startswith("autopilot") and not self.autopilot.enabled:
+                    continue
+                k = step / s.step_s
+                if abs(k - round(k)) > 1e-9 * max(k, 1.0) or round(k) < 1:
+                    value = self.outputs.dt_s if name == "outputs.dt_s" else \
+                        self.autopilot.rate_hz
+                    raise scenario_error("not a whole number of rk4 steps",
+                                         f"a multiple of simulation.step_s = {s.step_s:g} s",
+                                         name, value)
+        if self.outputs.dt_s > self.simulation.duration_s:
             raise scenario_error("output interval longer than the run",
-                                 "output_dt_s <= duration_s", "simulation.output_dt_s",
-                                 self.simulation.output_dt_s)
+                                 "outputs.dt_s <= simulation.duration_s", "outputs.dt_s",
+                                 self.outputs.dt_s)
         return self
 
 
@@ -231,19 +288,32 @@ def build_model(cfg: Config) -> rv.RovModel:
     cur = Current.uniform([e.current_speed_m_s * np.cos(a), e.current_speed_m_s * np.sin(a), 0])
     return rv.RovModel(base, env=rv.Environment(rho=rho, g=e.g_m_s2, current=cur),
                        electrical=cfg.simulation.electrical,
-                       locked_dofs=tuple(cfg.simulation.locked_dofs))
+                       locked_dofs=tuple(cfg.vehicle.locked_dofs))
 
 
-def _dataset(model: rv.RovModel, t: np.ndarray, Y: np.ndarray, inputs: rv.RovInputs):
-    o = rv.outputs(model, t, Y, inputs)
+def _dataset(model: rv.RovModel, run, u0: np.ndarray):
+    """The kind's dataset of a (partial) run; ``u`` as held (the autopilot's, or ``u0``)."""
+    t, Y = run.t, run.x.T
+    u = run.inputs.get("u")
+    if u is None or len(u) != len(t):
+        u = np.broadcast_to(np.asarray(u0, float), (len(t), len(u0)))
+    u = np.asarray(u, float)
+
+    def inputs(tt: float) -> rv.RovInputs:
+        k = min(max(int(np.searchsorted(t, tt, side="right")) - 1, 0), len(t) - 1)
+        return rv.RovInputs(u=u[k])
+
+    o = rv.outputs(model, t, Y, inputs if len(t) else rv.RovInputs(u=np.asarray(u0, float)))
     names = [th.name for th in model.rov.thrusters]
     return time_series_dataset(
         t,
         {
+            "thruster_signal": (u, "1", "thruster control signal in [-1, 1] (held)",
+                                ("time", "thruster")),
             "position_ned": (o["position_ned"], "m", "position of the body origin, NED",
                              ("time", "axis")),
             "rpy": (o["rpy"], "rad", "roll phi, pitch theta, yaw psi (ZYX, NED/FRD)",
-                    ("time", "angle")),
+                    ("time", "rpy_angle")),
             "quaternion": (o["quaternion"], "1", "attitude quaternion [w x y z] body-to-NED",
                            ("time", "quat")),
             "nu": (o["nu"], "m s-1 | rad s-1", "body velocity [u v w p q r], FRD",
@@ -253,7 +323,8 @@ def _dataset(model: rv.RovModel, t: np.ndarray, Y: np.ndarray, inputs: rv.RovInp
             "P_PMP": (o["P_PMP"], "m", "paper 000 P_PMP: position in RCS (X north, Y up, Z east)",
                       ("time", "axis")),
             "H_PMP": (o["H_PMP"], "rad",
-                      "paper 000 H_PMP: roll theta, course phi, trim psi", ("time", "angle")),
+                      "paper 000 H_PMP: roll theta, course phi, trim psi",
+                      ("time", "paper_angle")),
             "V_PMP": (o["V_PMP"], "m s-1", "paper 000 V_PMP: body velocity, Y-up BCS",
                       ("time", "axis")),
             "Omega_PMP": (o["Omega_PMP"], "rad s-1",
@@ -278,8 +349,9 @@ def _dataset(model: rv.RovModel, t: np.ndarray, Y: np.ndarray, inputs: rv.RovInp
         },
         coords={
             "axis": (np.array(["x", "y", "z"]), "1", "vector component"),
-            "angle": (np.array(["a1", "a2", "a3"]), "1",
-                      "angle index (rpy: phi theta psi; H_PMP: theta phi psi)"),
+            "rpy_angle": (np.array(["roll", "pitch", "yaw"]), "1", "ZYX Euler angle (NED/FRD)"),
+            "paper_angle": (np.array(["theta_roll", "phi_course", "psi_trim"]), "1",
+                            "paper 000 Euler angle (Y-up frames)"),
             "quat": (np.array(["w", "x", "y", "z"]), "1", "quaternion component"),
             "dof": (np.array(list(rv.DOF_NAMES)), "1", "body DOF"),
             "thruster": (np.array(names), "1", "thruster name"),
@@ -306,7 +378,8 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         Dataset of time series (see :func:`_dataset`); summary with
         ``final_speed_m_s`` (speed over ground), ``final_surge_m_s``,
         ``heading_change_deg`` (unwrapped yaw), ``depth_change_m`` (positive = deeper),
-        peak thrust and current.
+        peak thrust and current, peak roll and pitch; with the autopilot its heading and
+        depth errors over the last 5 s.
     """
     model = build_model(cfg)
     s, ini = cfg.simulation, cfg.initial
@@ -315,18 +388,37 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                          nu=ini.nu)
     duration = min(s.duration_s, 10.0) if ctx.quick else s.duration_s
     method = {"lsoda": "LSODA", "radau": "Radau", "bdf": "BDF", "dop853": "DOP853",
-              "rk45": "RK45"}[s.method]
+              "rk45": "RK45", "rk4": None}[s.method]
     from seamanip.scenarios.kinds._common import run_loop
     from seamanip.vehicles.plant import VehiclePlant
 
     plant = VehiclePlant(model, inputs.u, x_ref=x)
-    n_out = int(round(duration / s.output_dt_s))
-    run = run_loop(plant, x, n_out * s.output_dt_s, ctx,
-                   lambda r: _dataset(model, r.t, r.x.T, inputs), dt_out=s.output_dt_s,
-                   method="adaptive", rk_method=method, rtol=s.rtol, atol=s.atol,
-                   record_outputs=False)
-    t, Y, complete, nfev = run.t, run.x.T, run.complete, run.n_rhs
-    ds = _dataset(model, t, Y, inputs)
+    dt_out = cfg.outputs.dt_s
+    n_out = int(round(duration / dt_out))
+    ap = cfg.autopilot
+    if s.method == "rk4":
+        controllers, sensors = [], []
+        if ap.enabled:
+            from seamanip.control.autopilots import heading_depth_autopilot
+            from seamanip.control.sensors import Sensor
+
+            heading = ini.rpy_deg[2] if ap.heading_deg is None else ap.heading_deg
+            depth = ini.position_ned_m[2] if ap.depth_m is None else ap.depth_m
+            controllers = [heading_depth_autopilot(
+                model.rov, model.env.rho, heading, depth, surge_force_N=ap.surge_force_N,
+                rate_hz=ap.rate_hz, bandwidth_rad_s=ap.bandwidth_rad_s,
+                attitude_bandwidth_rad_s=ap.attitude_bandwidth_rad_s)]
+            sensors = [Sensor("position_ned"), Sensor("rpy")]
+        run = run_loop(plant, x, n_out * dt_out, ctx, lambda r: _dataset(model, r, inputs.u),
+                       step_field="simulation.step_s", step_value=s.step_s, dt_out=dt_out,
+                       method="fixed", step=s.step_s, controllers=controllers,
+                       sensors=sensors, record_outputs=False)
+    else:
+        run = run_loop(plant, x, n_out * dt_out, ctx, lambda r: _dataset(model, r, inputs.u),
+                       dt_out=dt_out, method="adaptive", rk_method=method, rtol=s.rtol,
+                       atol=s.atol, record_outputs=False)
+    t, complete, nfev = run.t, run.complete, run.n_rhs
+    ds = _dataset(model, run, inputs.u)
     vel = ds["velocity_ned"].values
     yaw = np.unwrap(ds["rpy"].values[:, 2])
     pos = ds["position_ned"].values
@@ -348,12 +440,25 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             ds["constraint_wrench"].values[:, 3:]))),
         "locked_dofs": [rv.DOF_NAMES[i] for i in model.locked_dofs],
         "n_rhs_evaluations": int(nfev),
+        "max_abs_roll_deg": float(np.rad2deg(np.max(np.abs(ds["rpy"].values[:, 0])))),
+        "max_abs_pitch_deg": float(np.rad2deg(np.max(np.abs(ds["rpy"].values[:, 1])))),
     }
+    if ap.enabled:
+        tail = t >= t[-1] - 5.0
+        psi_ref = np.deg2rad(ini.rpy_deg[2] if ap.heading_deg is None else ap.heading_deg)
+        z_ref = ini.position_ned_m[2] if ap.depth_m is None else ap.depth_m
+        err = np.angle(np.exp(1j * (ds["rpy"].values[tail, 2] - psi_ref)))
+        summary["autopilot_heading_error_last_5s_deg"] = float(np.rad2deg(np.max(np.abs(err))))
+        summary["autopilot_depth_error_last_5s_m"] = float(np.max(np.abs(pos[tail, 2] - z_ref)))
     return RunResult(ds, summary, {}, complete=complete)
 
 
 def plot(dataset) -> dict:
-    """Figures: trajectory and attitude (paper 000 angles), thrusts and currents.
+    """Figure ``motion``: position, attitude (angles unwrapped), thrusts and motor currents.
+
+    Paper 000's vehicle is drawn in the paper's frames and names (``P_PMP`` in its RCS,
+    X north / Y up / Z east; roll theta, course phi, trim psi); any other vehicle in the
+    internal ones (NED position, depth positive down; ZYX roll, pitch, yaw).
 
     Parameters
     ----------
@@ -370,23 +475,46 @@ def plot(dataset) -> dict:
     plt = headless_pyplot()
 
     t = dataset["time"].values
-    fig, ax = plt.subplots(2, 2, figsize=(10, 6), constrained_layout=True, sharex=True)
-    P = dataset["P_PMP"].values
-    for j, n in enumerate("XYZ"):
+    vehicle = str(dataset.attrs.get("vehicle", ""))
+    paper = vehicle.startswith("paper000")
+    fig, ax = plt.subplots(2, 2, figsize=(11, 6.5), constrained_layout=True, sharex=True)
+    if paper:
+        P = dataset["P_PMP"].values
+        P = P - P[:1]
+        labels = ("X (north)", "Y (up)", "Z (east)")
+        ax[0, 0].set_title("position change P_PMP, paper 000 RCS (X north, Y up, Z east)")
+        ax[0, 0].set_ylabel("P_PMP - P_PMP(0) [m]")
+        H = np.rad2deg(np.unwrap(dataset["H_PMP"].values, axis=0))
+        alab = ("roll θ", "course φ", "trim ψ")
+        ax[0, 1].set_title("attitude H_PMP (paper 000 angles; course unwrapped)")
+        ax[0, 1].set_ylabel("H_PMP [deg]")
+    else:
+        P = dataset["position_ned"].values
+        P = P - P[:1]
+        labels = ("north", "east", "depth (down)")
+        ax[0, 0].set_title("position change of the body origin, NED (depth + down)")
+        ax[0, 0].set_ylabel("position change [m]")
+        H = np.rad2deg(np.unwrap(dataset["rpy"].values, axis=0))
+        alab = ("roll", "pitch", "yaw")
+        ax[0, 1].set_title("attitude, ZYX roll / pitch / yaw (yaw unwrapped)")
+        ax[0, 1].set_ylabel("angle [deg]")
+    for j, n in enumerate(labels):
         ax[0, 0].plot(t, P[:, j], label=n)
-    ax[0, 0].set_ylabel("P_PMP [m] (Y up)")
-    ax[0, 0].legend()
-    H = np.rad2deg(dataset["H_PMP"].values)
-    for j, n in enumerate(["roll θ", "course φ", "trim ψ"]):
+    for j, n in enumerate(alab):
         ax[0, 1].plot(t, H[:, j], label=n)
-    ax[0, 1].set_ylabel("H_PMP [deg]")
-    ax[0, 1].legend()
-    for j, n in enumerate(dataset["thruster"].values):
-        ax[1, 0].plot(t, dataset["thrust"].values[:, j], label=str(n))
-        ax[1, 1].plot(t, dataset["motor_current"].values[:, j], label=str(n))
+    ax[0, 0].legend(loc="best", fontsize=8)
+    ax[0, 1].legend(loc="best", fontsize=8)
+    names = [str(n) for n in dataset["thruster"].values]
+    for j, n in enumerate(names):
+        ax[1, 0].plot(t, dataset["thrust"].values[:, j], label=n, lw=0.9)
+        ax[1, 1].plot(t, dataset["motor_current"].values[:, j], label=n, lw=0.9)
     ax[1, 0].set_ylabel("thrust [N]")
+    ax[1, 0].set_title("thrust of each thruster (along its direction)")
     ax[1, 1].set_ylabel("motor current [A]")
-    ax[1, 0].legend()
+    ax[1, 1].set_title("armature current of each thruster motor")
+    if names:
+        ax[1, 0].legend(loc="best", fontsize=7, ncol=2 if len(names) > 4 else 1)
     for a in ax[1]:
         a.set_xlabel("time [s]")
+    fig.suptitle(f"{vehicle or 'vehicle'}: motion under the thruster commands")
     return {"motion": fig}

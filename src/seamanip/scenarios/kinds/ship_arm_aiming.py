@@ -30,6 +30,7 @@ import numpy as np
 from pydantic import model_validator
 
 from seamanip.scenarios.base import RunContext, RunResult, ScenarioModel
+from seamanip.scenarios.kinds._arm import ArmMassProperties
 from seamanip.scenarios.schema import (
     Duration,
     FiniteFloat,
@@ -40,7 +41,14 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
+from seamanip.scenarios.vocabulary import Outputs, Renamed
 from seamanip.sim.results import time_series_dataset
+
+#: keys of earlier versions (:mod:`seamanip.scenarios.vocabulary`)
+RENAMED = {
+    "simulation.output_dt_s": Renamed("outputs.dt_s"),
+    "sea.significant_wave_height_m": Renamed("sea.hs_m"),
+}
 
 JOINTS = ("azimuth", "elevation")
 CASES = ("undisturbed", "tracking", "feedforward")
@@ -63,8 +71,8 @@ class Sea(ScenarioModel):
                               "(empty: the shipped ones)")
 
 
-class Arm(ScenarioModel):
-    """arm on the ship."""
+class Arm(ArmMassProperties):
+    """Paper 001's arm on the ship, its mass properties and the target."""
 
     mount_zup_m: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = param(
         (0.0, 0.0, 2.0), unit="m", description="DH frame 0 in the hull's Z-up frame "
@@ -110,7 +118,6 @@ class Simulation(ScenarioModel):
     settle_s: NonNegativeFloat = param(2.0, unit="s", description="initial part left out of "
                                        "the statistics (start-up of the servo)")
     step_s: TimeStep = param(0.02, unit="s", description="RK4 step (<= controller period)")
-    output_dt_s: TimeStep = param(0.1, unit="s", description="output sampling")
 
 
 class Config(ScenarioModel):
@@ -123,6 +130,7 @@ class Config(ScenarioModel):
     controller: Controller = Controller()
     sensors: Sensors = Sensors()
     simulation: Simulation = Simulation()
+    outputs: Outputs = Outputs()
 
     @model_validator(mode="after")
     def _consistent(self) -> Config:
@@ -212,7 +220,9 @@ def run_cases(cfg: Config, motion, progress=None, should_stop=None) -> dict:
     from seamanip.control.interface import simulate_closed_loop
     from seamanip.systems.ship_arm import ShipArm, ShipMotion
 
-    arm = ShipArm(mount_zup=cfg.arm.mount_zup_m, variant=cfg.arm.variant)
+    links, payload = cfg.arm.library()
+    arm = ShipArm(mount_zup=cfg.arm.mount_zup_m, variant=cfg.arm.variant, links=links,
+                  payload=payload)
     chain = arm.chain(motion.reference_point)
     target = fr.zup_to_frd_vec(np.asarray(cfg.arm.target_zup_m, float))
     moving = ShipMotionSignal(motion)
@@ -240,7 +250,7 @@ def run_cases(cfg: Config, motion, progress=None, should_stop=None) -> dict:
 
         try:
             res = simulate_closed_loop(arm_plant(chain, sig, target), np.r_[q0, 0.0, 0.0],
-                                       [ctrl], s.duration_s, _sensors(cfg), dt_out=s.output_dt_s,
+                                       [ctrl], s.duration_s, _sensors(cfg), dt_out=cfg.outputs.dt_s,
                                        fixed_dt=s.step_s, seed=cfg.sensors.seed, progress=prog,
                                        should_stop=should_stop)
         except SimulationDivergedError as e:

@@ -32,6 +32,7 @@ import numpy as np
 from pydantic import model_validator
 
 from seamanip.scenarios.base import RunContext, RunResult, ScenarioModel
+from seamanip.scenarios.kinds._arm import ArmMassProperties
 from seamanip.scenarios.schema import (
     DampingRatio,
     Duration,
@@ -45,7 +46,25 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
+from seamanip.scenarios.vocabulary import Outputs as _Outputs
+from seamanip.scenarios.vocabulary import Renamed
 from seamanip.systems import ship_arm_study as sas
+
+#: summary keys ``seamanip run`` does not print (kept in summary.json: the flat per-joint
+#: lists of sweeps and the settings; the Table 7 table shows the same numbers)
+SUMMARY_HIDE = ("joint_names", "max_abs_torque_Nm", "max_abs_speed_deg_s",
+                r"\w+_max_abs_torque_Nm", r"\w+_increment_(Nm|percent)", "settings",
+                "seed_statistics_peaks_Nm")
+
+#: keys of earlier versions (:mod:`seamanip.scenarios.vocabulary`)
+RENAMED = {
+    "cases[].significant_wave_height_m": Renamed("cases[].hs_m"),
+    "simulation.dt_s": Renamed("simulation.step_s"),
+    "simulation.lead_in_s": Renamed("sea.lead_in_s"),
+    "simulation.ramp_s": Renamed("sea.ramp_s"),
+    "simulation.quick_lead_in_s": Renamed("sea.quick_lead_in_s"),
+    "arm.trajectory_duration_s": Renamed("simulation.duration_s"),
+}
 
 
 class Case(ScenarioModel):
@@ -54,7 +73,7 @@ class Case(ScenarioModel):
     name: str = param(..., description="case name (a key of summary.json)",
                       examples=["shallow"])
     depth_m: PositiveFloat = param(..., unit="m", description="water depth", examples=[50.0])
-    significant_wave_height_m: PositiveFloat = param(
+    hs_m: PositiveFloat = param(
         2.0, unit="m", description="JONSWAP significant wave height Hs (Table 3: 2 m)")
     peak_frequency_rad_s: PositiveFloat = param(
         ..., unit="rad s-1", examples=[0.5],
@@ -89,12 +108,27 @@ class Sea(ScenarioModel):
     omega_max_rad_s: PositiveFloat = param(3.0, unit="rad s-1",
                                            description="highest component frequency")
     jitter: bool = param(True, description="random frequency inside each band")
+    lead_in_s: NonNegativeDuration = param(
+        400.0, unit="s", description="simulated before the window and discarded (start-up "
+                                     "transients)")
+    ramp_s: NonNegativeDuration = param(100.0, unit="s",
+                                        description="cosine ramp of the wave excitation")
+    quick_lead_in_s: NonNegativeDuration = param(
+        200.0, unit="s", description="lead-in used by the demo's quick runs")
+    statistics_seeds: PositiveInt = param(
+        5, unit="1", le=1000, description="sea realisations (seeds seed, seed + 1, ...) over "
+        "which the summary's seed_statistics gives the peak torques' mean and spread "
+        "(1: the one realisation; the demo's quick runs use 1)")
 
     @model_validator(mode="after")
     def _band(self) -> Sea:
         if not self.omega_min_rad_s < self.omega_max_rad_s:
             raise scenario_error("empty band", "omega_min_rad_s < omega_max_rad_s",
                                  "omega_max_rad_s", self.omega_max_rad_s)
+        for f in ("lead_in_s", "quick_lead_in_s"):
+            if getattr(self, f) < self.ramp_s:
+                raise scenario_error("lead-in shorter than the ramp", f"{f} >= ramp_s",
+                                     f, getattr(self, f))
         return self
 
 
@@ -108,20 +142,22 @@ class Ship(ScenarioModel):
 
 
 class Simulation(ScenarioModel):
-    """Time stepping and the discarded lead-in."""
+    """Time stepping and the analysed window."""
 
-    dt_s: TimeStep = param(0.05, unit="s", description="Cummins step and output interval")
-    lead_in_s: NonNegativeDuration = param(
-        400.0, unit="s", description="simulated before the window and discarded (start-up "
-                                     "transients)")
-    ramp_s: NonNegativeDuration = param(100.0, unit="s",
-                                        description="cosine ramp of the wave excitation")
-    quick_lead_in_s: NonNegativeDuration = param(
-        200.0, unit="s", description="lead-in used by the demo's quick runs")
+    duration_s: Duration = param(30.0, unit="s",
+                                 description="analysed window = the arm's quintic motion time")
+    step_s: TimeStep = param(0.05, unit="s", description="Cummins and torque time step")
 
 
-class Arm(ScenarioModel):
-    """Paper 001's arm (Tables 1, 6) and its joint motions (Fig. 6)."""
+class Outputs(_Outputs):
+    """What a run writes, and how often."""
+
+    dt_s: TimeStep = param(0.05, unit="s", description="output sample interval (a multiple "
+                           "of simulation.step_s; the statistics use every step)")
+
+
+class Arm(ArmMassProperties):
+    """Paper 001's arm (Tables 1, 6), its mass properties and joint motions (Fig. 6)."""
 
     mount_zup_m: Vector3 = param(
         (0.0, 0.0, 2.0), unit="m",
@@ -130,8 +166,6 @@ class Arm(ScenarioModel):
     variant: Literal["paper", "full"] = param(
         "paper", description="arm parameters: 'paper' (Tables 4-5 subset, reproduces "
                              "Table 7) or 'full' (every Table 6 entry)")
-    trajectory_duration_s: Duration = param(30.0, unit="s",
-                                            description="quintic motion time = window")
     azimuth_deg: tuple[float, float] = param((0.0, 360.0), unit="deg",
                                              description="azimuth start, end")
     elevation_deg: tuple[float, float] = param((0.0, 60.0), unit="deg",
@@ -147,7 +181,7 @@ class Arm(ScenarioModel):
 
 
 def _default_cases() -> tuple[Case, ...]:
-    return tuple(Case(name=c.name, depth_m=c.depth_m, significant_wave_height_m=c.hs_m,
+    return tuple(Case(name=c.name, depth_m=c.depth_m, hs_m=c.hs_m,
                       peak_frequency_rad_s=c.peak_frequency_rad_s, gamma=c.gamma)
                  for c in sas.paper001_cases())
 
@@ -162,24 +196,22 @@ class Config(ScenarioModel):
     ship: Ship = Ship()
     simulation: Simulation = Simulation()
     arm: Arm = Arm()
+    outputs: Outputs = Outputs()
 
     @model_validator(mode="after")
     def _consistent(self) -> Config:
         names = [c.name for c in self.cases]
         if len(set(names)) != len(names):
             raise scenario_error("duplicate case names", "unique names", "cases", names)
-        sim = self.simulation
-        for f in ("lead_in_s", "quick_lead_in_s"):
-            if getattr(sim, f) < sim.ramp_s:
-                raise scenario_error("lead-in shorter than the ramp", f"{f} >= ramp_s",
-                                     f"simulation.{f}", getattr(sim, f))
-        for f, v in (("simulation.lead_in_s", sim.lead_in_s),
-                     ("simulation.quick_lead_in_s", sim.quick_lead_in_s),
-                     ("arm.trajectory_duration_s", self.arm.trajectory_duration_s)):
-            r = v / sim.dt_s
+        sim, sea = self.simulation, self.sea
+        for f, v in (("sea.lead_in_s", sea.lead_in_s),
+                     ("sea.quick_lead_in_s", sea.quick_lead_in_s),
+                     ("simulation.duration_s", sim.duration_s),
+                     ("outputs.dt_s", self.outputs.dt_s)):
+            r = v / sim.step_s
             if abs(r - round(r)) > 1e-9 * max(r, 1.0):
                 raise scenario_error("not a multiple of the time step",
-                                     f"a multiple of simulation.dt_s = {sim.dt_s}", f, v)
+                                     f"a multiple of simulation.step_s = {sim.step_s}", f, v)
         return self
 
     def study(self, quick: bool = False) -> sas.StudyConfig:
@@ -188,23 +220,25 @@ class Config(ScenarioModel):
         Parameters
         ----------
         quick : bool
-            Use the short lead-in ``simulation.quick_lead_in_s``.
+            Use the short lead-in ``sea.quick_lead_in_s``.
 
         Returns
         -------
         StudyConfig
         """
         s, a, sim = self.sea, self.arm, self.simulation
+        links, payload = a.library()
         return sas.StudyConfig(
-            cases=tuple(sas.SeaCase(c.name, c.depth_m, c.significant_wave_height_m,
+            arm_links=links, arm_payload=payload,
+            cases=tuple(sas.SeaCase(c.name, c.depth_m, c.hs_m,
                                     c.peak_frequency_rad_s, c.gamma) for c in self.cases),
             heading_deg=s.heading_deg, seed=s.seed, n_components=s.n_components,
             omega_min_rad_s=s.omega_min_rad_s, omega_max_rad_s=s.omega_max_rad_s,
-            jitter=s.jitter, dt_s=sim.dt_s,
-            lead_in_s=sim.quick_lead_in_s if quick else sim.lead_in_s, ramp_s=sim.ramp_s,
+            jitter=s.jitter, dt_s=sim.step_s,
+            lead_in_s=s.quick_lead_in_s if quick else s.lead_in_s, ramp_s=s.ramp_s,
             memory_time_s=self.ship.memory_time_s,
             roll_damping_ratio=self.ship.roll_damping_ratio, mount_zup_m=a.mount_zup_m,
-            arm_variant=a.variant, trajectory_duration_s=a.trajectory_duration_s,
+            arm_variant=a.variant, trajectory_duration_s=sim.duration_s,
             azimuth_deg=a.azimuth_deg, elevation_deg=a.elevation_deg)
 
 
@@ -260,7 +294,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     ----------
     cfg : Config
     ctx : RunContext
-        ``quick`` uses ``simulation.quick_lead_in_s``; ``progress`` gets one step per case;
+        ``quick`` uses ``sea.quick_lead_in_s``; ``progress`` gets one step per case;
         ``should_stop`` is checked between cases (the cases done are returned).
 
     Returns
@@ -280,7 +314,13 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             ctx.log(f"database {p}")
             cache[p] = load_hydro_database(p)
         dbs[name] = cache[p]
-    ds = sas.depth_study(study, dbs, progress=ctx.progress, should_stop=ctx.should_stop)
+    n_seeds = 1 if ctx.quick else cfg.sea.statistics_seeds
+    share = 1.0 / n_seeds
+
+    def prog_main(f: float, m: str = "") -> None:
+        ctx.progress(share * f, m)
+
+    ds = sas.depth_study(study, dbs, progress=prog_main, should_stop=ctx.should_stop)
     done = [c for c in study.cases if c.name in ds["case"].values.tolist()]
     complete = len(done) == len(study.cases)
     ds.attrs["quick"] = int(bool(ctx.quick))
@@ -302,6 +342,18 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             "elevation": {"max_abs_torque_Nm": v["elevation_Nm"],
                           "max_abs_speed_deg_s": sas.TABLE7_PAPER_SPEEDS_DEG_S["elevation"]}}
         for c, v in sas.TABLE7_PAPER.items()}
+    if n_seeds > 1 and complete:
+        seeds = [study.seed + k for k in range(1, n_seeds)]
+        stats = sas.seed_statistics(
+            study, dbs, seeds, first=ds, should_stop=ctx.should_stop,
+            progress=lambda f, m="": ctx.progress(share + (1 - share) * f, m))
+        summary["seed_statistics"] = {
+            c: {j: {k: v for k, v in row.items() if k not in ("peaks_Nm", "seeds")}
+                for j, row in d.items()} for c, d in stats.items()}
+        summary["seed_statistics_peaks_Nm"] = {
+            c: {j: row["peaks_Nm"] for j, row in d.items()} for c, d in stats.items()}
+        summary["seed_statistics_seeds"] = next(iter(next(iter(stats.values())).values()))[
+            "seeds"] if stats else []
     summary["ship_motion_std"] = {
         c: {d: float(np.std(ds[d].sel(case=c).values)) for d in sas.DOF_NAMES}
         for c in ds["case"].values.tolist() if c != "undisturbed"}
@@ -316,19 +368,16 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                            "peak_frequency_rad_s": c.peak_frequency_rad_s,
                            "gamma": c.gamma, "peak_kh": c.peak_kh()} for c in done},
     }
-    return RunResult(ds, summary, plot(ds), complete=complete)
+    figures = plot(ds) if cfg.outputs.figures else {}
+    k = int(round(cfg.outputs.dt_s / cfg.simulation.step_s))
+    if k > 1:  # the statistics above used every step; the file keeps every k-th sample
+        ds = ds.isel(time=slice(None, None, k))
+    return RunResult(ds, summary, figures, complete=complete)
 
 
 # ---------------------------------------------------------------------------------------
 # Figures (paper 001 Figs. 6-10)
 # ---------------------------------------------------------------------------------------
-def _first_disturbed(ds) -> str | None:  # noqa: ANN001
-    cases = [c for c in ds["case"].values.tolist() if c != "undisturbed"]
-    if "shallow" in cases:
-        return "shallow"
-    return cases[0] if cases else None
-
-
 def plot(dataset) -> dict:  # noqa: ANN001
     """Figures equivalent to paper 001's Figs. 6-10 from a results dataset.
 
@@ -393,21 +442,35 @@ def plot(dataset) -> dict:  # noqa: ANN001
         ax[-1].set_xlabel("time [s]")
         figs["fig7_ship_motions"] = fig
 
-        sh = _first_disturbed(ds)
+        groups = ds["group"].values.tolist()
+        big = [g for g in groups if g == "gravity"]
+        small = [g for g in groups if g not in big]
         for j, (jn, fno) in enumerate((("azimuth", 8), ("elevation", 9))):
-            fig, ax = plt.subplots(1, 2, sharey=False, figsize=(11, 4), constrained_layout=True)
-            for a, c in zip(ax, ("undisturbed", sh), strict=True):
+            fig, ax = plt.subplots(2, len(cases), sharex=True, sharey="row",
+                                   figsize=(3.2 * len(cases) + 1.5, 6.5),
+                                   constrained_layout=True, squeeze=False)
+            for col, c in enumerate(cases):
                 d = ds.sel(case=c)
-                for g in ds["group"].values.tolist():
-                    a.plot(t, d["torque_group"].sel(group=g).values[:, j], label=g)
-                a.plot(t, d["joint_torque"].values[:, j], "k", lw=1.2, label="total")
-                a.set_title(c)
-                a.set_xlabel("time [s]")
-                a.set_ylabel(f"{jn} torque [N m]")
-                a.grid(alpha=0.3)
-            ax[0].legend(fontsize=8)
-            fig.suptitle(f"Fig. {fno}: {jn} torque by term (ship-motion terms merged into the "
-                         "paper's groups)")
+                top, bot = ax[0, col], ax[1, col]
+                top.plot(t, d["joint_torque"].values[:, j], "k", lw=1.2, label="total")
+                for g in big:
+                    top.plot(t, d["torque_group"].sel(group=g).values[:, j], "C3",
+                             label=g)
+                for k, g in enumerate(small):
+                    bot.plot(t, d["torque_group"].sel(group=g).values[:, j], f"C{k}",
+                             lw=0.9, label=g)
+                title = c if c == "undisturbed" else f"{c} ({float(d['water_depth']):g} m)"
+                top.set_title(title)
+                bot.set_xlabel("time [s]")
+                for a in (top, bot):
+                    a.grid(alpha=0.3)
+            ax[0, 0].set_ylabel(f"{jn} torque [N m]\ntotal and gravity")
+            ax[1, 0].set_ylabel(f"{jn} torque [N m]\ninertia, Coriolis, centripetal")
+            ax[0, -1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+            ax[1, -1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+            fig.suptitle(f"Fig. {fno}: {jn} torque by term, every case (ship-motion terms "
+                         "merged into the paper's groups; the small terms on their own scale "
+                         "below)")
             figs[f"fig{fno}_{jn}_terms"] = fig
 
     fig, ax = plt.subplots(2, 1, sharex=True, figsize=(9, 6.5), constrained_layout=True)
