@@ -43,7 +43,7 @@ def test_run_writes_complete_results(tmp_path, scen, capsys):
         warnings.simplefilter("error", CFWarning)
         assert main(["run", str(scen), "--out", str(out)]) == 0
     so = capsys.readouterr().out
-    assert "max_abs_error_m" in so and f"{out}/results.nc" in so
+    assert "max_abs_error [m]" in so and f"{out}/results.nc" in so  # a table with units
     assert sorted(p.name for p in out.iterdir()) == [
         ".seamanip-results", "displacement.png", "results.nc", "summary.json"]
     ds = read_netcdf(out / "results.nc")

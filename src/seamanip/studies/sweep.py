@@ -1002,7 +1002,9 @@ def write_sweep_figure(ds: xr.Dataset, out: Path) -> bool:
                 if pts.shape[1] > 1:
                     for j in range(pts.shape[1]):
                         ax.plot(x, pts[:, j], ".", color=color, alpha=0.5, ms=4)
-                ax.plot(x, np.nanmean(pts, axis=1), "-o", color=color, ms=3,
+                n_ok = np.sum(np.isfinite(pts), axis=1)  # failed cases are NaN
+                mean = np.where(n_ok > 0, np.nansum(pts, axis=1) / np.maximum(n_ok, 1), np.nan)
+                ax.plot(x, mean, "-o", color=color, ms=3,
                         label=(labels[k] or None) if k < len(labels) else None)
             ax.set_xlabel(x_dim)
             if others and vals.shape[1] <= 8:

@@ -47,6 +47,10 @@ RENAMED = {
     "initial.heading_deg": Renamed("initial.rpy_deg", "[0.0, 0.0, heading_deg]"),
     "simulation.output_dt_s": Renamed("outputs.dt_s"),
     "simulation.macro_step_s": Renamed("simulation.step_s"),
+    "sensors.attitude_noise_rad": Renamed("sensors.attitude_noise_deg", "the value in degrees"),
+    "sensors.rate_noise_rad_s": Renamed(
+        "sensors.rate_noise_deg_s", "the gyro's value in deg/s (and joint_rate_noise_rad_s "
+        "for the joint rates)"),
 }
 
 
@@ -108,10 +112,12 @@ class Stabiliser(ScenarioModel):
 class Sensors(ScenarioModel):
     """Sensor errors (white noise per sample, seeded)."""
 
-    attitude_noise_rad: NonNegativeFloat = param(1e-3, unit="rad",
+    attitude_noise_deg: NonNegativeFloat = param(float(np.rad2deg(1e-3)), unit="deg",
                                                  description="IMU attitude noise (per axis)")
-    rate_noise_rad_s: NonNegativeFloat = param(2e-3, unit="rad s-1",
+    rate_noise_deg_s: NonNegativeFloat = param(float(np.rad2deg(2e-3)), unit="deg s-1",
                                                description="gyro noise")
+    joint_rate_noise_rad_s: NonNegativeFloat = param(2e-3, unit="rad s-1",
+                                                     description="joint rate noise")
     encoder_resolution_rad: NonNegativeFloat = param(
         2 * np.pi / 2**14, unit="rad", description="joint encoder step (14 bit)")
     delay_s: NonNegativeFloat = param(0.0, unit="s", description="IMU transport delay")
@@ -217,12 +223,13 @@ def _sensors(cfg: Config):
     from seamanip.control.sensors import Sensor
 
     s = cfg.sensors
-    return [Sensor("hull_quat", noise_std=s.attitude_noise_rad / 2, delay_s=s.delay_s),
-            Sensor("rpy", noise_std=s.attitude_noise_rad, delay_s=s.delay_s),
+    att, rate = np.deg2rad(s.attitude_noise_deg), np.deg2rad(s.rate_noise_deg_s)
+    return [Sensor("hull_quat", noise_std=att / 2, delay_s=s.delay_s),
+            Sensor("rpy", noise_std=att, delay_s=s.delay_s),
             Sensor("position_ned", noise_std=0.01),
-            Sensor("hull_rate", noise_std=s.rate_noise_rad_s, delay_s=s.delay_s),
+            Sensor("hull_rate", noise_std=rate, delay_s=s.delay_s),
             Sensor("q", resolution=s.encoder_resolution_rad),
-            Sensor("qd", noise_std=s.rate_noise_rad_s),
+            Sensor("qd", noise_std=s.joint_rate_noise_rad_s),
             Sensor("camera_position", noise_std=0.01)]
 
 
