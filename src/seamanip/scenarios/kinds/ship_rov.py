@@ -69,8 +69,9 @@ class Sea(ScenarioModel):
     tp_s: PositiveFloat = param(8.0, unit="s", description="peak period")
     gamma: PositiveFloat = param(3.3, unit="1", description="JONSWAP peak enhancement")
     heading_deg: Literal[0.0, 45.0, 90.0, 135.0, 180.0] = param(
-        135.0, unit="degree", description="wave heading relative to the bow (Z-up, "
-        "counter-clockwise from the ship's x; 180 = head seas): the database's headings")
+        135.0, unit="degree", description="direction the waves travel, counter-clockwise "
+        "from the bow in the Z-up frame (0 following, 90 from starboard, 180 head seas): "
+        "the database's headings")
     n_components: PositiveInt = param(60, unit="1", description="harmonic components")
     seed: Seed = param(1, description="random phases")
     jitter: bool = param(True, description="jittered frequencies (a sea that does not "
@@ -191,7 +192,8 @@ class Limits(ScenarioModel):
 
     safe_working_load_N: PositiveFloat = param(SWL_DEFAULT_N, unit="N",
                                                description="umbilical SWL")
-    excursion_m: PositiveFloat = param(2.0, unit="m", description="vehicle excursion")
+    excursion_m: PositiveFloat = param(2.0, unit="m", description="vehicle excursion in "
+                                       "the axes the autopilot holds")
     camera_error_deg: PositiveFloat = param(0.5, unit="degree",
                                             description="camera pointing error")
     slack_tension_N: NonNegativeFloat = param(0.0, unit="N", description="the segment at "
@@ -517,13 +519,22 @@ def _dataset(cfg: Config, b: dict, r) -> object:  # noqa: ANN001
         np.minimum.at(vmin, idx, lg[:, 4])
         np.minimum.at(fmin, idx, lg[:, 5])
         np.minimum.at(lmin, idx, lg[:, 6])
-    exc = np.linalg.norm(pos - b["station"], axis=1)
+    d = pos - b["station"]
+    exc = np.linalg.norm(d, axis=1)
+    yaw0 = np.deg2rad(cfg.vehicle.heading_deg)
+    across_dir = np.array([-np.sin(yaw0), np.cos(yaw0), 0.0])  # starboard of the heading
+    across = d @ across_dir
+    held = np.linalg.norm(d - across[:, None] * across_dir, axis=1)
     series = {
         "tip_position": (tip, "m", "crane tip position, NED", ("time", "axis")),
         "vehicle_position": (pos, "m", "vehicle origin position, NED", ("time", "axis")),
         "vehicle_rpy": (rpy, "rad", "vehicle roll, pitch, yaw (ZYX, NED/FRD)",
                         ("time", "angle")),
         "excursion": (exc, "m", "vehicle distance from its station point"),
+        "excursion_held": (held, "m", "excursion in the axes the autopilot holds (along the "
+                           "heading and depth)"),
+        "excursion_across": (across, "m", "excursion across the heading (not actuated on "
+                             "paper 000's vehicle: no sway thruster)"),
         "tension_tip": (top_load, "N", "end load of the umbilical at the tip |F_0|"),
         "tension_tip_max": (tmax, "N", "largest tip end load over the output interval "
                             "(every half macro step)"),
@@ -609,6 +620,8 @@ def chain_summary(ds, lim: Limits, settle_s: float) -> dict:  # noqa: ANN001
     vstarts = np.flatnonzero(vsk & ~np.concatenate([[False], vsk[:-1]]))
     cam = np.rad2deg(ds["camera_error"].values[k])
     exc = ds["excursion"].values[k]
+    held = ds["excursion_held"].values[k]
+    across = ds["excursion_across"].values[k]
     tip_z = ds["tip_position"].values[k, 2]
     veh = ds["vehicle_position"].values[k]
     out = {
@@ -634,6 +647,8 @@ def chain_summary(ds, lim: Limits, settle_s: float) -> dict:  # noqa: ANN001
         "vehicle_motion_std_m": np.std(veh, axis=0).tolist(),
         "excursion_max_m": float(exc.max()),
         "excursion_rms_m": float(np.sqrt(np.mean(exc**2))),
+        "excursion_held_max_m": float(held.max()),
+        "excursion_across_max_m": float(np.abs(across).max()),
         "camera_error_max_deg": float(cam.max()),
         "camera_error_rms_deg": float(np.sqrt(np.mean(cam**2))),
         "winch_line_speed_max_m_s": float(np.abs(ds["winch_line_speed"].values[k]).max()),
@@ -650,7 +665,9 @@ def chain_summary(ds, lim: Limits, settle_s: float) -> dict:  # noqa: ANN001
         "tension_below_swl": out["tension_tip_max_N"] < lim.safe_working_load_N
         and out["tension_vehicle_max_N"] < lim.safe_working_load_N,
         "no_slack": out["slack_events"] == 0,
-        "excursion_within_limit": out["excursion_max_m"] < lim.excursion_m,
+        # the axes the vehicle can hold; the drift across its heading (no sway thruster on
+        # paper 000's vehicle) is reported, not judged (docs/operability.md)
+        "excursion_within_limit": out["excursion_held_max_m"] < lim.excursion_m,
         "camera_within_limit": out["camera_error_max_deg"] < lim.camera_error_deg,
     }
     for k_, v in checks.items():  # flat 1/0 values: the sweep combines numbers
@@ -755,11 +772,16 @@ def plot(dataset) -> dict:  # noqa: ANN001
         a.grid(alpha=0.3)
     figs["tension"] = fig
     fig, ax = plt.subplots(2, 1, sharex=True, figsize=(10, 6), constrained_layout=True)
-    ax[0].plot(t, dataset["excursion"].values, color="C2")
+    ax[0].plot(t, dataset["excursion"].values, color="C2", label="3-D")
+    if "excursion_held" in dataset:
+        ax[0].plot(t, dataset["excursion_held"].values, color="C0", lw=1,
+                   label="held axes (along heading, depth)")
+        ax[0].plot(t, dataset["excursion_across"].values, color="C7", lw=1,
+                   label="across the heading (not actuated)")
     lim = dataset.attrs.get("excursion_limit_m")
     if lim:
         ax[0].axhline(float(lim), color="C3", ls="--", lw=1, label="limit")
-        ax[0].legend(fontsize=8)
+    ax[0].legend(fontsize=8)
     ax[0].set_ylabel("excursion [m]")
     ax[0].set_title("vehicle distance from its station point")
     tip = dataset["tip_position"].values
