@@ -39,6 +39,7 @@ import time
 from typing import Literal
 
 import numpy as np
+from numpy.typing import ArrayLike
 from pydantic import model_validator
 
 from seamanip.scenarios.base import RunContext, RunResult, ScenarioInputError, ScenarioModel
@@ -279,8 +280,9 @@ def build(cfg: Config):  # noqa: ANN201
     Returns
     -------
     dict
-        ``plant, x0, controllers, sensors, station (3,), target (3,), tip0 (3,), field,
-        ship`` (the ship dataset or None).
+        ``plant, x0, controllers, sensors, station (3,)`` (the start), ``station_at``
+        (``t -> (n, 3)``: the station point over time; lowering: it follows the depth
+        set-point), ``target (3,), tip0 (3,), field, ship`` (the ship dataset or None).
     """
     from seamanip import frames as fr
     from seamanip.actuators.heave_compensator import PassiveHeaveCompensator
@@ -390,6 +392,22 @@ def build(cfg: Config):  # noqa: ANN201
                          implementation=s.implementation, x_ref=x_rov)
     x0 = plant.initial_state(x_rov)
     controllers, sensors = [], []
+    # lowering: the depth set-point follows the payout down to the deployed depth, the
+    # station point moves with it
+    d0 = float(start[2])
+    d1 = float(tip0[2] + cfg.vehicle.offset_from_tip_m[2]) if lowering else d0
+    v_d = (cfg.phase.payout_speed_m_s * (d1 - d0) / max(L_final - L0, 1e-9)
+           if lowering else 0.0)
+
+    def depth_sp(t: float) -> float:
+        return min(d0 + v_d * t, d1) if v_d > 0 else d1
+
+    def station_at(t: ArrayLike) -> np.ndarray:
+        z = np.minimum(d0 + v_d * np.asarray(t, float), d1) if v_d > 0 else \
+            np.full(np.shape(t), d1)
+        return np.column_stack([np.full(np.shape(t), station[0]),
+                                np.full(np.shape(t), station[1]), z])
+
     target = tip0 + np.asarray(cfg.camera.target_from_tip_m, float)
     if cfg.autopilot.enabled:
         Md = veh.M.diagonal()
@@ -398,11 +416,6 @@ def build(cfg: Config):  # noqa: ANN201
         along = "east" if abs(np.sin(yaw)) > abs(np.cos(yaw)) else "north"
         k = 1 if along == "east" else 0
         if lowering:
-            d0, d1 = float(start[2]), float(station[2])
-            v = cfg.phase.payout_speed_m_s * (d1 - d0) / max(L_final - L0, 1e-9)
-
-            def depth_sp(t: float, d0: float = d0, d1: float = d1, v: float = v) -> float:
-                return min(d0 + v * t, d1)
             depth = depth_sp
             hold = float(start[k])
         else:
@@ -448,8 +461,8 @@ def build(cfg: Config):  # noqa: ANN201
         sensors += [Sensor("tip_velocity_z", noise_std=a.noise_m_s, bias=a.bias_m_s,
                            delay_s=a.delay_s), Sensor("winch_length")]
     return {"plant": plant, "x0": x0, "controllers": controllers, "sensors": sensors,
-            "station": station, "target": target, "tip0": tip0, "field": field,
-            "ship": ship_ds}
+            "station": station, "station_at": station_at, "target": target, "tip0": tip0,
+            "field": field, "ship": ship_ds}
 
 
 # --------------------------------------------------------------------------- outputs
@@ -519,7 +532,7 @@ def _dataset(cfg: Config, b: dict, r) -> object:  # noqa: ANN001
         np.minimum.at(vmin, idx, lg[:, 4])
         np.minimum.at(fmin, idx, lg[:, 5])
         np.minimum.at(lmin, idx, lg[:, 6])
-    d = pos - b["station"]
+    d = pos - b["station_at"](t)
     exc = np.linalg.norm(d, axis=1)
     yaw0 = np.deg2rad(cfg.vehicle.heading_deg)
     across_dir = np.array([-np.sin(yaw0), np.cos(yaw0), 0.0])  # starboard of the heading
