@@ -9,7 +9,6 @@ labels, legends, tick labels) inside the figure's canvas.
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import numpy as np
@@ -50,47 +49,9 @@ def datasets():
     }
 
 
-def _check(fig, name: str) -> None:
-    fig.canvas.draw()
-    renderer = fig.canvas.get_renderer()
-    W, H = fig.bbox.width, fig.bbox.height
-    sup = fig._suptitle.get_text() if fig._suptitle is not None else ""
-    axes = [a for a in fig.axes if a.get_visible()]
-    assert axes, name
-    bottom = {}
-    for a in axes:
-        if a.get_label() == "<colorbar>":
-            continue
-        if not a.get_title() and not sup:
-            pytest.fail(f"{name}: a panel without a title and no figure title")
-        twin = a.get_ylabel() == "" and any(
-            b is not a and b.bbox.bounds == a.bbox.bounds for b in axes)
-        if not twin:
-            assert a.get_ylabel(), f"{name}: panel {a.get_title()!r} has no y label"
-        x0 = round(a.get_position().x0, 3)
-        if x0 not in bottom or a.get_position().y0 < bottom[x0].get_position().y0:
-            bottom[x0] = a
-    for a in bottom.values():
-        assert a.get_xlabel(), f"{name}: bottom panel {a.get_title()!r} has no x label"
-    labels = [a.get_ylabel() for a in axes] + [a.get_xlabel() for a in axes]
-    for lab in labels:
-        if lab and not re.search(r"\[.+\]|number of", lab) and "index" not in lab:
-            pytest.fail(f"{name}: axis label {lab!r} without units in brackets")
-    tol = 2.0
-    for a in fig.axes:
-        bb = a.get_tightbbox(renderer)
-        if bb is None:
-            continue
-        assert bb.x0 >= -tol and bb.y0 >= -tol and bb.x1 <= W + tol and bb.y1 <= H + tol, \
-            f"{name}: panel {a.get_title()!r} extends outside the figure ({bb} vs {W}x{H})"
-    if fig._suptitle is not None:
-        bb = fig._suptitle.get_window_extent(renderer)
-        assert bb.x0 >= -tol and bb.x1 <= W + tol, f"{name}: figure title clipped"
-
-
 @pytest.mark.parametrize("kind", ["rov_vehicle", "rov_tether_payout", "rov_camera",
                                   "rov_camera_stabilised"])
-def test_kind_figures_are_titled_labelled_and_inside(datasets, kind):
+def test_kind_figures_are_titled_labelled_and_inside(datasets, kind, check_figure):
     import matplotlib.pyplot as plt
 
     from seamanip.scenarios.registry import kind_module
@@ -98,7 +59,7 @@ def test_kind_figures_are_titled_labelled_and_inside(datasets, kind):
     figs = kind_module(kind).plot(datasets[kind])
     assert figs
     for name, fig in figs.items():
-        _check(fig, f"{kind}/{name}")
+        check_figure(fig, f"{kind}/{name}")
         plt.close(fig)
 
 

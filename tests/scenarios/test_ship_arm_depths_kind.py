@@ -81,6 +81,22 @@ def test_summary_is_table7(outdir):
         assert Path(st["databases"][c]).parent.name == "data"
 
 
+def test_figures_show_every_case_titled_and_inside(outdir, check_figure):
+    """Figs. 8-9 draw all four cases, the small terms on their own axes; nothing clipped."""
+    import matplotlib.pyplot as plt
+
+    figs = kind.plot(read_netcdf(outdir / "results.nc"))
+    for name, fig in figs.items():
+        check_figure(fig, name)
+    for name in ("fig8_azimuth_terms", "fig9_elevation_terms"):
+        titles = [a.get_title() for a in figs[name].axes if a.get_title()]
+        assert len([t for t in titles if t.split()[0] in sas.CASE_NAMES]) == 4, titles
+        small = [a for a in figs[name].axes if "Coriolis" in a.get_ylabel()]
+        assert small  # inertia / Coriolis / centripetal on their own scale
+    for fig in figs.values():
+        plt.close(fig)
+
+
 def test_peak_statistics_over_seeds(outdir):
     """Mean and spread of the peaks over 3 realisations; the first is the study's own."""
     s = json.loads((outdir / "summary.json").read_text())["results"]

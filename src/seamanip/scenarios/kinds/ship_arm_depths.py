@@ -419,7 +419,7 @@ def plot(dataset) -> dict:  # noqa: ANN001
 
     if dist:
         fig, ax = plt.subplots(7, 1, sharex=True, figsize=(9, 12), constrained_layout=True)
-        ax[0].set_title(f"Fig. 7: wave elevation and ship motions (heading "
+        fig.suptitle(f"Fig. 7: wave elevation and ship motions (heading "
                         f"{ds.attrs.get('wave_heading_deg', float('nan')):g} deg, seed "
                         f"{ds.attrs.get('seed', '?')})")
         for c in dist:
