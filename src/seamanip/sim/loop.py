@@ -32,7 +32,9 @@ Every scenario runs through :func:`simulate`. The guarantees live here once:
   raises :class:`SimulationDivergedError` naming the time, the state block and what to change.
 * **checkpoints**: ``on_checkpoint(run_so_far)`` is called at most every
   ``checkpoint_every_s`` seconds of wall time (and once at the first output), with a
-  :class:`Run` of the samples so far; a kill keeps the last checkpoint.
+  :class:`Run` of the samples so far; a kill keeps the last checkpoint. The gap between two
+  checkpoints is also at least 9 times the last one's cost, so that writing them takes at
+  most ~10 % of a long run (whose checkpoints grow with it).
 * **Ctrl-C**: ``should_stop()`` is polled at least every ``poll_every_s`` of wall time (and
   every step of the adaptive solvers); the run returns what it computed with
   ``complete = False``.
@@ -444,11 +446,13 @@ class _Recorder:
         self.poll_every = float(poll_every_s)
         self.hint = field_hint
         self.ts: list[float] = []
-        self.xs: list[Array] = []
+        self._X: Array | None = None  # state samples, grown by doubling (rows [:n] in use)
+        self.n = 0
         self.us: list[dict[str, Array]] = []
         self.ys: list[dict[str, Array]] = []
         self.last_cp: float | None = None
         self.cp_wall = 0.0
+        self.cp_last_cost = 0.0
         self.cp_cpu = 0.0
         self.n_cp = 0
         self.last_poll = _time.perf_counter()
@@ -463,19 +467,35 @@ class _Recorder:
         if self.check_finite:
             self._check(t, x, y, make_run)
         self.ts.append(t)
-        self.xs.append(x.copy())
+        if self._X is None or self.n == self._X.shape[0]:
+            grown = np.empty((max(64, 2 * self.n), x.size))
+            if self._X is not None:
+                grown[:self.n] = self._X[:self.n]
+            self._X = grown
+        self._X[self.n] = x
+        self.n += 1
         self.us.append({k: v.copy() for k, v in held.items()})
         if y is not None:
             self.ys.append(y)
         if self.on_checkpoint is not None:
             now = _time.perf_counter()
-            if self.last_cp is None or now - self.last_cp >= self.every:
+            # at most every `every` s, and at most ~10 % of the wall time: a long run's
+            # checkpoints grow with it, so the interval grows with their cost
+            gap = max(self.every, 9.0 * self.cp_last_cost)
+            if self.last_cp is None or now - self.last_cp >= gap:
                 c0 = _time.process_time()
                 self.on_checkpoint(make_run(False))
                 self.last_cp = _time.perf_counter()  # the interval runs between writes
-                self.cp_wall += self.last_cp - now
+                self.cp_last_cost = self.last_cp - now
+                self.cp_wall += self.cp_last_cost
                 self.cp_cpu += _time.process_time() - c0
                 self.n_cp += 1
+
+    def states(self) -> Array:
+        """The state samples so far (a view: later samples go to rows not yet in it)."""
+        if self._X is None:
+            return np.empty((0, 0))
+        return self._X[:self.n]
 
     def _check(self, t: float, x: Array, y: dict | None, make_run: Callable[[bool], Run]
                ) -> None:
@@ -620,7 +640,7 @@ def simulate(
     wall0, cpu0 = _time.perf_counter(), _time.process_time()
 
     def make_run(complete: bool) -> Run:
-        return Run(np.array(rec.ts), np.array(rec.xs), _stack(rec.us), _stack(rec.ys),
+        return Run(np.array(rec.ts), rec.states(), _stack(rec.us), _stack(rec.ys),
                    ctl.finish_logs(), dict(ctl.sat_s), complete, counters["n_rhs"],
                    counters["n_steps"], counters["n_events"], dict(info), system,
                    _time.perf_counter() - wall0 - rec.cp_wall,
