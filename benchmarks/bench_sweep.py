@@ -4,9 +4,11 @@ Each case is the oscillator reference kind with random forcing (64 harmonics) in
 by RK4 for ``DURATION_S`` simulated seconds (about 1-2 s of CPU per case). The same plan
 runs twice into fresh directories, with 1 and with 2 worker processes; the script prints
 the wall times (cluster start-up included, and separately the time from the first to the
-last stored case), the median case time and the speed-up. Run:
+last stored case), the median case time and the speed-up. With ``--rov`` the cases are
+paper 000 case 2 (hull + platform + 100 m tether through the compiled kernels, loaded from
+numba's on-disk cache once per worker process, not per case). Run:
 
-    python benchmarks/bench_sweep.py [--duration 30] [--repeat 1]
+    python benchmarks/bench_sweep.py [--duration 30] [--repeat 1] [--rov]
 
 The peer here is the serial run (1 worker) of the same work; an ideal 2-core speed-up is 2.
 """
@@ -37,6 +39,20 @@ seed = 3
 """
 
 
+#: paper 000 case 2 (compiled kernels in every worker, loaded from numba's cache once per
+#: worker process) swept over the thruster command and the start distance; ``--rov``
+ROV_SCENARIO = """\
+extends = "{base}"
+[simulation]
+duration_s = {duration}
+
+[sweep.grid]
+"commands.u_pmp" = [[0.1, -0.1, 0.0], [0.15, -0.15, 0.0], [0.2, -0.2, 0.0], [0.25, -0.25, 0.0]]
+"initial.position_ned_m" = [[30.0, 0.0, 60.0], [35.0, 0.0, 60.0], [40.0, 0.0, 60.0],
+                            [45.0, 0.0, 60.0]]
+"""
+
+
 def one(plan, workers, root):
     import json
 
@@ -60,14 +76,20 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=30.0, help="simulated s per case")
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--rov", action="store_true",
+                    help="16 cases of paper 000 case 2 (compiled kernels) instead")
     a = ap.parse_args()
     from seamanip.scenarios.load import load_scenario
     from seamanip.studies.sweep import plan_sweep
 
     root = Path(tempfile.mkdtemp(prefix="bench_sweep_"))
     f = root / "sweep.toml"
-    f.write_text(SCENARIO.format(duration=a.duration))
-    plan = plan_sweep(load_scenario(f))
+    if a.rov:
+        base = Path(__file__).resolve().parents[1] / "scenarios" / "rov_camera_pan_tether.toml"
+        f.write_text(ROV_SCENARIO.format(base=base.as_posix(), duration=a.duration))
+    else:
+        f.write_text(SCENARIO.format(duration=a.duration))
+    plan = plan_sweep(load_scenario(f, allow_outside=a.rov))
     import os
 
     load0 = os.getloadavg()[0]
@@ -77,7 +99,9 @@ def main():
             res[w].append(one(plan, w, root))
     import os
 
-    print(f"16 oscillator cases, {a.duration:g} s simulated each (RK4, dt 1 ms, 64 harmonics); "
+    what = ("paper 000 case 2 cases (compiled kernels)" if a.rov
+            else "oscillator cases (RK4, dt 1 ms, 64 harmonics)")
+    print(f"16 {what}, {a.duration:g} s simulated each; "
           f"{os.cpu_count()} cores, load average before/after: {load0:.1f}/{os.getloadavg()[0]:.1f}"
           " (speed-up needs idle cores)")
     print(f"{'workers':>8} {'wall [s]':>10} {'1st->last case [s]':>19} {'median case [s]':>16}")
