@@ -264,6 +264,13 @@ def test_fuzz_malformed_scenarios_exit_2_naming_the_field():
 
 OSC = 'kind = "oscillator"\n'
 DEEP = 5000
+
+
+def _SCEN(name: str) -> str:
+    return (Path(__file__).resolve().parents[2] / "scenarios" / f"{name}.toml").read_text()
+
+
+
 CORPUS = {
     # item 7: check must refuse what run would reject late or what exhausts the machine
     "nul_in_description": (OSC + 'description = "a\\u0000b"\n', ["description", "\\x00"]),
@@ -304,6 +311,30 @@ CORPUS = {
                            ["nested too deeply"]),
     "dotted_key_5000": (OSC + ".".join(["a"] * DEEP) + " = 1\n", ["nested too deeply"]),
     "table_header_5000": (OSC + "[" + ".".join(["a"] * DEEP) + "]\n", ["nested too deeply"]),
+    # item 7: a step and a duration: the duration a whole number of steps, in every kind
+    "osc_dt_not_dividing_duration": (OSC + "[integration]\ndt_s = 0.3\nduration_s = 1.0\n",
+                                     ["integration.dt_s", "whole number of steps"]),
+    **{f"{kind}_output_dt_not_dividing_duration": (
+        f'kind = "{kind}"\n[simulation]\nduration_s = 10.0\noutput_dt_s = 0.3\n',
+        ["simulation.output_dt_s", "whole number of steps", "got 0.3"])
+       for kind in ("rov_vehicle", "rov_camera", "rov_camera_stabilised", "rov_tether_payout",
+                    "ship_arm_aiming")},
+    "assembly_output_dt_not_dividing_duration": (
+        _SCEN("assembly_bluerov2_arm").replace("output_dt_s = 0.1", "output_dt_s = 0.3"),
+        ["simulation.output_dt_s", "whole number of steps"]),
+    "aiming_step_longer_than_duration": (
+        'kind = "ship_arm_aiming"\n[simulation]\nduration_s = 10.0\nstep_s = 20.0\n',
+        ["simulation.step_s", "step longer than the duration"]),
+    "payout_coupling_longer_than_duration": (
+        'kind = "rov_tether_payout"\n[simulation]\nduration_s = 1.0\ncoupling_dt_s = 2.0\n',
+        ["simulation.coupling_dt_s", "step longer than the duration"]),
+    "inertia_100_1_1_assembly_link": (
+        _SCEN("assembly_bluerov2_arm").replace("inertia_kg_m2 = [2e-4, 9.5e-3, 9.5e-3]",
+                                               "inertia_kg_m2 = [100.0, 1.0, 1.0]"),
+        ["chains[0].dh[0].inertia_kg_m2", "triangle inequality"]),
+    # item 3: a servo bandwidth its sampled loop cannot hold (diverged at run time)
+    "aiming_omega_n_2000": ('kind = "ship_arm_aiming"\n[controller]\nomega_n_rad_s = 2000.0\n',
+                            ["controller.omega_n_rad_s", "unstable", "omega_n_rad_s < 50"]),
     # item 8: names and values that reach the terminal
     "key_with_newline": (OSC + '[system]\n"mass\\nkg" = 1.0\n', ["system.mass\\nkg"]),
     "key_with_escape": (OSC + '[system]\n"\\u001b[31mred" = 1.0\n', ["\\x1b[31mred"]),

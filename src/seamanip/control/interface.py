@@ -282,6 +282,8 @@ def simulate_closed_loop(
     record_outputs: bool = True,
     progress: Callable[[float, str], None] | None = None,
     should_stop: Callable[[], bool] | None = None,
+    on_checkpoint: Callable[[ClosedLoopResult], None] | None = None,
+    checkpoint_every_s: float = 2.0,
 ) -> ClosedLoopResult:
     """Run discrete controllers (each at its own rate) around a continuous plant.
 
@@ -313,6 +315,11 @@ def simulate_closed_loop(
         Evaluate and keep the plant outputs at the output times.
     progress, should_stop : callable, optional
         ``progress(fraction, message)``; ``should_stop()`` ends the run early.
+    on_checkpoint : callable, optional
+        ``on_checkpoint(run_so_far)`` with a :class:`ClosedLoopResult` of the samples so
+        far (``complete = False``), at most every ``checkpoint_every_s`` of wall time.
+    checkpoint_every_s : float
+        Wall time between two checkpoints [s].
 
     Returns
     -------
@@ -324,6 +331,8 @@ def simulate_closed_loop(
         Bad times, duplicate writers of a command, a sensor name equal to a signal name.
     RuntimeError
         If the integrator fails.
+    seamanip.sim.loop.SimulationDivergedError
+        A blow-up (its ``partial`` holds the run loop's samples before).
     """
     from seamanip.sim.loop import simulate
 
@@ -338,9 +347,16 @@ def simulate_closed_loop(
     if fixed_dt is not None and not (np.isfinite(fixed_dt) and fixed_dt > 0):
         raise ValueError(f"simulate_closed_loop: fixed_dt = {fixed_dt!r}; allowed > 0 s.")
     system = PlantSystem(plant)
+    def result(run: Any) -> ClosedLoopResult:
+        return ClosedLoopResult(run.t, run.x, run.inputs, run.outputs, run.logs, run.n_rhs,
+                                run.complete)
+
     common = dict(dt_out=dt_out, controllers=ctrls, sensors=sensors, t0=t0,
                   u0=plant.commands0, seed=seed, record_outputs=record_outputs,
-                  progress=progress, should_stop=should_stop)
+                  progress=progress, should_stop=should_stop,
+                  on_checkpoint=None if on_checkpoint is None
+                  else (lambda r: on_checkpoint(result(r))),
+                  checkpoint_every_s=checkpoint_every_s)
     if fixed_dt is not None:
         H = float(fixed_dt)
         aligned = all(abs(k - round(k)) <= 1e-9 * max(1.0, k) and round(k) >= 1 for k in
@@ -353,8 +369,7 @@ def simulate_closed_loop(
     else:
         run = simulate(system, x0, t_end, method="adaptive", rk_method=method, rtol=rtol,
                        atol=atol, max_step=max_step, **common)
-    return ClosedLoopResult(run.t, run.x, run.inputs, run.outputs, run.logs, run.n_rhs,
-                            run.complete)
+    return result(run)
 
 
 class PlantSystem:

@@ -396,7 +396,8 @@ def simulate_rov_system(
     seed: int | None = 0,
     progress: Callable[[float, str], None] | None = None,
     should_stop: Callable[[], bool] | None = None,
-    on_checkpoint: Callable[[Any], None] | None = None,
+    on_checkpoint: Callable[[RovSystemRun], None] | None = None,
+    checkpoint_every_s: float = 2.0,
 ) -> RovSystemRun:
     """Discrete controllers on the hull + platform (+ tether) system, fixed macro step.
 
@@ -429,14 +430,26 @@ def simulate_rov_system(
         Tether sub-step as a fraction of its stable RK4 step.
     seed : int or None
         Sensor noise seed.
-    progress, should_stop, on_checkpoint : callable, optional
+    progress, should_stop : callable, optional
         Hooks of the run loop.
+    on_checkpoint : callable, optional
+        ``on_checkpoint(run_so_far)`` with a :class:`RovSystemRun` of the samples so far
+        (``complete = False``), at most every ``checkpoint_every_s`` of wall time.
+    checkpoint_every_s : float
+        Wall time between two checkpoints [s].
 
     Returns
     -------
     RovSystemRun
+
+    Raises
+    ------
+    seamanip.sim.loop.StepTooLargeError
+        ``macro_step`` above the plant's stable step.
+    seamanip.sim.loop.SimulationDivergedError
+        A blow-up; its ``partial`` is a :class:`RovSystemRun` of the samples before.
     """
-    from seamanip.sim.loop import simulate
+    from seamanip.sim.loop import SimulationDivergedError, simulate
     from seamanip.systems.rov_plant import RovPlant
 
     if getattr(system, "winch", None) is not None:
@@ -444,16 +457,28 @@ def simulate_rov_system(
                          "(fixed free length only); use winch=False.")
     bare, x = voltage_driven(system, x0)
     plant = RovPlant(bare, None, u0, tether_courant=tether_courant, x_ref=x)
-    run = simulate(plant, x, t_end, dt_out=dt_out, method="fixed", step=macro_step,
-                   controllers=controllers, sensors=sensors, seed=seed, progress=progress,
-                   should_stop=should_stop, on_checkpoint=on_checkpoint)
-    if system.controller is not None:  # back to the caller's layout (servo integrator 0)
-        ie = system.layout.ie
-        xs = np.zeros((run.x.shape[0], system.layout.size))
-        xs[:, :ie.start] = run.x[:, :ie.start]
-        xs[:, ie.stop:] = run.x[:, ie.start:]
-    else:
-        xs = run.x
-    return RovSystemRun(run.t, xs, dict(run.inputs), dict(run.outputs),
-                        {k: lg.t for k, lg in run.logs.items()}, run.complete, run.n_rhs,
-                        int(run.info.get("tether_substeps", 0)), dict(run.saturation_s))
+
+    def converted(run: Any) -> RovSystemRun:
+        if system.controller is not None:  # back to the caller's layout (servo integrator 0)
+            ie = system.layout.ie
+            xs = np.zeros((run.x.shape[0], system.layout.size))
+            if run.x.size:
+                xs[:, :ie.start] = run.x[:, :ie.start]
+                xs[:, ie.stop:] = run.x[:, ie.start:]
+        else:
+            xs = run.x
+        return RovSystemRun(run.t, xs, dict(run.inputs), dict(run.outputs),
+                            {k: lg.t for k, lg in run.logs.items()}, run.complete, run.n_rhs,
+                            int(run.info.get("tether_substeps", 0)), dict(run.saturation_s))
+
+    cp = None if on_checkpoint is None else (lambda r: on_checkpoint(converted(r)))
+    try:
+        run = simulate(plant, x, t_end, dt_out=dt_out, method="fixed", step=macro_step,
+                       controllers=controllers, sensors=sensors, seed=seed, progress=progress,
+                       should_stop=should_stop, on_checkpoint=cp,
+                       checkpoint_every_s=checkpoint_every_s)
+    except SimulationDivergedError as e:
+        if e.partial is not None:
+            e.partial = converted(e.partial)
+        raise
+    return converted(run)

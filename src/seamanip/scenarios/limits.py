@@ -137,8 +137,10 @@ def check_steps(cfg: BaseModel, file: str | Path | None, prefix: str = "") -> No
                                     value=step, allowed=problem[1])
     shared = _shared_output(cfg)
     if shared is not None:
+        # a kind samples ``round(duration / dt)`` outputs: a duration that is not a whole
+        # number of output intervals would end the run off the asked duration
         step, duration = shared
-        problem = step_within_duration(step, duration)
+        problem = step_within_duration(step, duration, require_multiple=True)
         if problem is not None:
             raise ScenarioError(problem[0], file=file, field=_join(prefix, "", "outputs.dt_s"),
                                 value=step, allowed=problem[1])

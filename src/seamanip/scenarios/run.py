@@ -4,7 +4,8 @@ Layout of a results directory ``DIR`` written by ``seamanip run FILE --out DIR``
 
     DIR/results.nc      xarray Dataset, netCDF-4 (h5netcdf), CF-style attributes
     DIR/summary.json    {"kind", "complete", "scenario_file", "seamanip_version", "seeds",
-                         "date_created", "wall_time_s", "results": {<kind's summary>}}
+                         "date_created", "wall_time_s", "results": {<kind's summary>},
+                         "numerical_warnings": [...] (only if numpy warned)}
     DIR/<figure>.png    figures (the kind's ``RunResult.figures`` or its ``plot(dataset)``)
     DIR/results*.csv    with --csv (see :func:`seamanip.sim.results.write_csv`)
 
@@ -32,7 +33,8 @@ Guarantees:
   the scenario file and field; the partial dataset it carries (or the last checkpoint) is
   kept in ``DIR.partial`` with the message in its ``failure`` attribute;
 * on Ctrl-C ``ctx.should_stop()`` turns True (a second Ctrl-C aborts at once); what the
-  kind returns is written to ``DIR`` with ``complete = 0`` and the exit code is 130.
+  kind returns is saved at once to ``DIR.partial/results.nc``, then (figures drawn) written
+  to ``DIR`` with ``complete = 0``, and the exit code is 130.
 """
 
 from __future__ import annotations
@@ -66,6 +68,7 @@ from seamanip.sim.results import cf_problems, write_csv
 __all__ = [
     "CFWarning",
     "Outcome",
+    "add_figures",
     "execute",
     "find_seeds",
     "json_ready",
@@ -323,11 +326,34 @@ def execute(
     if not isinstance(result, RunResult):
         raise TypeError(f"kind {scenario.kind!r}: run() must return a RunResult")
     result.loop_runs = list(ctx.loop_runs)
+    if figures:
+        add_figures(scenario, result)
+    return result
+
+
+def add_figures(scenario: Scenario, result: RunResult) -> RunResult:
+    """Fill in ``result.figures`` if the kind returned none (unless the file turns them off).
+
+    The kind's ``plot(dataset)``, or the generic time-series figure if it has none; with
+    ``[outputs] figures = false`` none at all.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario that ran.
+    result : RunResult
+        Its result (changed in place).
+
+    Returns
+    -------
+    RunResult
+        ``result``.
+    """
     outputs = getattr(scenario.config, "outputs", None)
     if outputs is not None and not getattr(outputs, "figures", True):
-        figures = False
         result.figures = {}
-    if figures and not result.figures:
+        return result
+    if not result.figures:
         if hasattr(scenario.module, "plot"):
             result.figures = dict(scenario.module.plot(result.dataset) or {})
         else:
@@ -357,6 +383,33 @@ class Outcome:
     out: Path
     complete: bool
     interrupted: bool
+
+
+@contextlib.contextmanager
+def _numerical_warnings(log: Callable[[str], None]) -> Any:
+    """Gather numpy's floating-point ``RuntimeWarning``s of a run into one line.
+
+    An overflow or an invalid value while a run blows up would otherwise print a few
+    two-line warnings before the one-line error of the finite checks (which names the time,
+    the state and the field to change). Yields a list that receives, when the run ends,
+    ``"<message> (<file>:<line>)"`` per place that warned; a run that completes with such
+    warnings gets one ``log`` line and the list in ``summary.json`` (``numerical_warnings``).
+    Other warnings pass through.
+    """
+    places: list[str] = []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default", RuntimeWarning)  # once per place, not per step
+        try:
+            yield places
+        finally:
+            numerical = [w for w in caught if issubclass(w.category, RuntimeWarning)]
+            others = [w for w in caught if not issubclass(w.category, RuntimeWarning)]
+    for w in others:
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    places += [f"{w.message} ({Path(w.filename).name}:{w.lineno})" for w in numerical]
+    if places:
+        log(f"note: numerical warnings at {len(places)} place(s) during the run, first: "
+            f"{places[0]} (listed in summary.json)")
 
 
 def _stop_flag(log: Callable[[str], None]) -> tuple[Callable[[], bool], Callable[[], None]]:
@@ -542,24 +595,40 @@ def _run_locked(
     checkpoint_interval_s: float,
 ) -> Outcome:
     user_stop, restore = _stop_flag(log)
+    try:  # the stop handler stays until DIR is written: a Ctrl-C while writing waits for it
+        return _run_and_write(scenario, shown, real, partial, tmp, ckpt, user_stop, csv=csv,
+                              quick=quick, progress=progress, log=log,
+                              should_stop=should_stop,
+                              checkpoint_interval_s=checkpoint_interval_s)
+    finally:
+        restore()
 
+
+def _run_and_write(
+    scenario: Scenario, shown: Path, real: Path, partial: Path, tmp: Path, ckpt: _Checkpointer,
+    user_stop: Callable[[], bool], *, csv: bool, quick: bool,
+    progress: Callable[[float, str], None] | None, log: Callable[[str], None],
+    should_stop: Callable[[], bool] | None, checkpoint_interval_s: float,
+) -> Outcome:
     def stop() -> bool:
         return user_stop() or (should_stop is not None and should_stop())
 
     t0 = time.perf_counter()
     try:
-        result = execute(
-            scenario, quick=quick, progress=progress, should_stop=stop, checkpoint=ckpt,
-            log=log, checkpoint_interval_s=checkpoint_interval_s,
-        )
+        with _numerical_warnings(log) as numerical:
+            result = execute(
+                scenario, quick=quick, progress=progress, should_stop=stop, checkpoint=ckpt,
+                log=log, checkpoint_interval_s=checkpoint_interval_s, figures=False,
+            )
+        wall = time.perf_counter() - t0
+        if not result.complete and ckpt.write(result.dataset):
+            # saved at once (figures take seconds); a second Ctrl-C from here keeps it
+            log(f"results so far saved in {partial}")
+        add_figures(scenario, result)
     except ScenarioInputError as e:
         raise _failure_error(scenario, e, ckpt, partial) from None
     except FileNotFoundError as e:
         raise ScenarioError(f"file not found: {e}", file=scenario.path) from None
-    finally:
-        restore()
-    wall = time.perf_counter() - t0
-    interrupted = stop() or not result.complete
     ds = results_dataset(scenario, result)
     summary = {
         "kind": scenario.kind,
@@ -574,6 +643,8 @@ def _run_locked(
     timing = loop_timing(result.loop_runs)
     if timing:
         summary["run_loop"] = timing
+    if numerical:
+        summary["numerical_warnings"] = numerical
     try:
         csv = csv or bool(getattr(getattr(scenario.config, "outputs", None), "csv", False))
         write_directory(tmp, ds, summary, result.figures, csv)
@@ -589,4 +660,5 @@ def _run_locked(
         raise
     with contextlib.suppress(OSError):
         shutil.rmtree(partial)
+    interrupted = stop() or not result.complete
     return Outcome(summary, shown, bool(result.complete), interrupted)

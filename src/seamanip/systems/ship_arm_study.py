@@ -582,6 +582,7 @@ def depth_study(
     databases: Mapping[Any, DatabaseSource],
     progress: Callable[[float, str], None] | None = None,
     should_stop: Callable[[], bool] | None = None,
+    on_case: Callable[[Callable[[], xr.Dataset]], None] | None = None,
 ) -> xr.Dataset:
     """Run the undisturbed case and every disturbed case of ``cfg``.
 
@@ -596,6 +597,10 @@ def depth_study(
     should_stop : callable, optional
         Checked before each disturbed case; when it returns True the cases done so far
         are returned.
+    on_case : callable, optional
+        Called after each finished case (the undisturbed one first) with a zero-argument
+        callable that builds the dataset of the cases done so far (the first cases of the
+        returned dataset, equal to them value for value): a caller's checkpoint.
 
     Returns
     -------
@@ -610,6 +615,8 @@ def depth_study(
     """
     prog = progress or (lambda f, m="": None)
     results = [undisturbed_case(cfg)]
+    if on_case is not None:
+        on_case(lambda done=list(results): _dataset(cfg, done))
     models: dict[int, CumminsModel] = {}
     for i, case in enumerate(cfg.cases):
         if should_stop is not None and should_stop():
@@ -621,6 +628,8 @@ def depth_study(
         if key not in models:
             models[key] = cummins_model(cfg, db)
         results.append(disturbed_case(cfg, case, db, models[key]))
+        if on_case is not None:
+            on_case(lambda done=list(results): _dataset(cfg, done))
     prog(1.0, "done")
     return _dataset(cfg, results)
 

@@ -88,7 +88,7 @@ from seamanip.tether.lumped_mass import (
 Array = NDArray[np.float64]
 
 __all__ = ["SPLIT_AT", "MERGE_AT", "winch_model", "remesh_winch_end", "payout_dt",
-           "AttachedBody", "PayoutRun", "simulate_payout"]
+           "AttachedBody", "PayoutDivergedError", "PayoutRun", "simulate_payout"]
 _BACKENDS = ("numba", "numpy")
 
 SPLIT_AT = 1.6
@@ -229,6 +229,25 @@ class AttachedBody:
     attach: Callable[[Array], tuple[Array, Array]]
 
 
+class PayoutDivergedError(RuntimeError):
+    """The tether (or winch, or body) state became non-finite during :func:`simulate_payout`.
+
+    Parameters
+    ----------
+    message : str
+        What happened.
+    t : float
+        End of the output interval in which the state became non-finite [s].
+    partial : callable
+        Zero-argument callable returning the :class:`PayoutRun` of the samples before.
+    """
+
+    def __init__(self, message: str, t: float, partial: Callable[[], PayoutRun]) -> None:
+        super().__init__(message)
+        self.t = float(t)
+        self.partial = partial
+
+
 @dataclass
 class PayoutRun:
     """Output of :func:`simulate_payout` (sampled at ``t``).
@@ -297,7 +316,9 @@ def simulate_payout(model: TetherModel, winch: Winch, y0: ArrayLike, xw0: ArrayL
                     n_max: int | None = None, bookkeeping: bool = False,
                     should_stop: Callable[[], bool] | None = None,
                     body: AttachedBody | None = None, coupling_dt: float | None = None,
-                    backend: str = "numba") -> PayoutRun:
+                    backend: str = "numba",
+                    on_sample: Callable[[Callable[[], PayoutRun]], None] | None = None
+                    ) -> PayoutRun:
     """Integrate a tether paid out by a winch.
 
     Parameters
@@ -337,10 +358,19 @@ def simulate_payout(model: TetherModel, winch: Winch, y0: ArrayLike, xw0: ArrayL
     backend : {"numba", "numpy"}
         Tether right-hand side: compiled kernels (default) or the numpy reference
         (single rate only; the multirate path always uses the compiled loop).
+    on_sample : callable, optional
+        Called after every output sample with a zero-argument callable that builds the
+        :class:`PayoutRun` of the samples so far (the returned run's first samples, value
+        for value): a caller's checkpoint.
 
     Returns
     -------
     PayoutRun
+
+    Raises
+    ------
+    PayoutDivergedError
+        A non-finite state; its ``partial`` builds the run of the samples before.
         ``energy`` holds (if ``bookkeeping``) at each output time the integrals since the
         start of ``drive``, ``friction``, ``load`` (winch), ``drag``, ``damping`` (tether
         dissipation), ``material`` (potential energy of the cable entering the span at the
@@ -442,8 +472,25 @@ def simulate_payout(model: TetherModel, winch: Winch, y0: ArrayLike, xw0: ArrayL
     def e_tether(t: float) -> float:
         return energy(model, y, full_inputs(t, xw)).total
 
+    def prefix(n: int) -> PayoutRun:
+        s = slice(0, n)
+        energy_t = {k: v[s].copy() for k, v in out_E.items()} if bookkeeping else {}
+        return PayoutRun(t_out[s].copy(), out_nodes[s].copy(), out_nseg[s].copy(),
+                         out_L[s].copy(), out_w[s].copy(), out_Tt[s].copy(), out_Tb[s].copy(),
+                         out_Fb[s].copy(), out_int[s].copy(), energy_t, list(events), model,
+                         y, xw, h_max, None if out_b is None else out_b[s].copy())
+
+    def sampled(k: int) -> None:  # sample k recorded
+        if on_sample is not None:
+            on_sample(lambda n=k + 1: prefix(n))
+
+    def diverged(n: int, t1: float, where: str) -> PayoutDivergedError:  # n samples before
+        return PayoutDivergedError(f"simulate_payout: non-finite state by t = {t1:.6g} s"
+                                   f"{where}", t1, lambda: prefix(n))
+
     integral = 0.0
     record(0, t_out[0])
+    sampled(0)
     if bookkeeping:
         p_prev = powers(t_out[0])
     n_done = K
@@ -467,9 +514,11 @@ def simulate_payout(model: TetherModel, winch: Winch, y0: ArrayLike, xw0: ArrayL
                 integral += dI
                 if ev is not None:
                     events.append(ev)
-            if not np.all(np.isfinite(y)):
-                raise RuntimeError(f"simulate_payout: non-finite state by t = {t1:.6g} s.")
+            if not (np.all(np.isfinite(y)) and np.all(np.isfinite(xw))
+                    and (xb is None or np.all(np.isfinite(xb)))):
+                raise diverged(k + 1, t1, ".")
             record(k + 1, t1)
+            sampled(k + 1)
             continue
         nsub = max(1, int(np.ceil((t1 - t0) / h_max - 1e-9)))
         h = (t1 - t0) / nsub
@@ -510,15 +559,12 @@ def simulate_payout(model: TetherModel, winch: Winch, y0: ArrayLike, xw0: ArrayL
                     p_now = powers(t + h)
             if bookkeeping:
                 p_prev = p_now
-        if not np.all(np.isfinite(y)):
-            raise RuntimeError(f"simulate_payout: non-finite state by t = {t1:.6g} s "
-                               f"(dt = {h:.4g} s).")
+        if not (np.all(np.isfinite(y)) and np.all(np.isfinite(xw))
+                and (xb is None or np.all(np.isfinite(xb)))):
+            raise diverged(k + 1, t1, f" (dt = {h:.4g} s).")
         record(k + 1, t1)
-    s = slice(0, n_done)
-    energy_t = {k: v[s] for k, v in out_E.items()} if bookkeeping else {}
-    return PayoutRun(t_out[s], out_nodes[s], out_nseg[s], out_L[s], out_w[s], out_Tt[s],
-                     out_Tb[s], out_Fb[s], out_int[s], energy_t, events, model, y, xw, h_max,
-                     None if out_b is None else out_b[s])
+        sampled(k + 1)
+    return prefix(n_done)
 
 
 def _extrapolated(f_hist: list, tc: float, Hc: float) -> Callable[[float], Array]:

@@ -149,7 +149,9 @@ def run(cfg, ctx: RunContext) -> RunResult:
     }
     if "V_joint" in ds:
         summary["max_abs_servo_voltage_V"] = np.abs(ds["V_joint"].values).max(axis=0).tolist()
-    return RunResult(ds, summary, plot(ds), complete=r.complete)
+    complete = r.complete
+    # an interrupted run's figures are drawn by the scenario layer after it saved the data
+    return RunResult(ds, summary, plot(ds) if complete else {}, complete=complete)
 
 
 def plot(dataset) -> dict:

@@ -42,6 +42,7 @@ from seamanip.scenarios.schema import (
     Duration,
     FiniteFloat,
     HeadingDeg,
+    InertiaMatrix3,
     NonNegativeFloat,
     PositiveFloat,
     PositiveInt,
@@ -231,17 +232,9 @@ class DHRow(ScenarioModel):
     joint_type: Literal["revolute", "prismatic"] = param("revolute", description="joint")
     mass_kg: PositiveFloat = param(1.0, unit="kg", description="link mass")
     com_m: Vec3 = param((0.0, 0.0, 0.0), unit="m", description="centre of mass, link frame")
-    inertia_kg_m2: tuple[PositiveFloat, PositiveFloat, PositiveFloat] = param(
-        (1e-3, 1e-3, 1e-3), unit="kg m2", description="principal inertia about the COM")
-
-    @model_validator(mode="after")
-    def _triangle(self) -> DHRow:
-        a, b, c = self.inertia_kg_m2
-        if a > b + c or b > a + c or c > a + b:
-            raise scenario_error("principal inertias violate the triangle inequality",
-                                 "each <= the sum of the other two", "inertia_kg_m2",
-                                 self.inertia_kg_m2)
-        return self
+    inertia_kg_m2: InertiaMatrix3 = param(
+        (1e-3, 1e-3, 1e-3), unit="kg m2",
+        description="inertia about the COM in link axes (3x3, or the 3 principal moments)")
 
 
 class Drives(ScenarioModel):
@@ -678,7 +671,9 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                         record_outputs=False)
     ds = to_dataset(run_)
     summary = _summary(cfg, plant, run_, ds)
-    return RunResult(ds, summary, plot(ds), complete=run_.complete)
+    complete = run_.complete
+    # an interrupted run's figures are drawn by the scenario layer after it saved the data
+    return RunResult(ds, summary, plot(ds) if complete else {}, complete=complete)
 
 
 def _paper000_platform(cfg: Config) -> bool:

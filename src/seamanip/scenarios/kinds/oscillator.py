@@ -38,6 +38,7 @@ from seamanip.scenarios.schema import (
     PositiveInt,
     Seed,
     TimeStep,
+    check_step_within_duration,
     param,
     scenario_error,
 )
@@ -191,6 +192,9 @@ class Config(ScenarioModel):
     @model_validator(mode="after")
     def _stable_step(self) -> Config:
         it, s = self.simulation, self.system
+        # the run is round(duration_s / step_s) steps: a duration that is not a whole number
+        # of steps would silently simulate another one
+        check_step_within_duration(it, "step_s", require_multiple=True, prefix="simulation.")
         n = it.duration_s / it.step_s
         if n > 5e7:
             raise scenario_error(

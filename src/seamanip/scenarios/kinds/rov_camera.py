@@ -400,7 +400,9 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     }
     summary.update(case_summary(ds))
     summary["input_saturation_s"] = {k: float(v) for k, v in run.saturation_s.items()}
-    return RunResult(ds, summary, plot(ds), complete=res.complete)
+    complete = res.complete
+    # an interrupted run's figures are drawn by the scenario layer after it saved the data
+    return RunResult(ds, summary, plot(ds) if complete else {}, complete=complete)
 
 
 def _has_tether(dataset) -> bool:

@@ -266,7 +266,10 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     ----------
     cfg : Config
     ctx : RunContext
-        ``quick`` shortens each run to 4 s.
+        ``quick`` shortens each run to 4 s. Checkpoints (``ctx.checkpoint``) hold the
+        locked case so far, then the locked case and the stabilised case so far over the
+        stabilised case's samples (a prefix of the whole run's dataset, with the
+        stabilised variables absent while the locked case runs).
 
     Returns
     -------
@@ -274,27 +277,55 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     """
     import time
 
-    from seamanip import frames as fr
-    from seamanip.control.stabilise import look_at_rotation, simulate_rov_system
+    from seamanip.control.stabilise import simulate_rov_system
+    from seamanip.scenarios.base import SimulationError
+    from seamanip.sim.loop import SimulationDivergedError, StepTooLargeError
 
     system, x0, controllers = build(cfg)
     s = cfg.simulation
     T = min(s.duration_s, 4.0) if ctx.quick else s.duration_s
-    runs = {}
-    walls = {}
+    runs: dict = {}
+    walls: dict = {}
     for i, case in enumerate(("locked", "stabilised")):
         w0 = time.perf_counter()
 
         def prog(f: float, m: str = "", i: int = i, case: str = case) -> None:
             ctx.progress(0.5 * (i + f), f"{case}: {m}")
 
-        runs[case] = simulate_rov_system(
-            system, x0, controllers(case == "locked"), T, _sensors(cfg),
-            macro_step=s.step_s, dt_out=cfg.outputs.dt_s, seed=cfg.sensors.seed,
-            progress=prog, should_stop=ctx.should_stop)
+        def checkpoint(r, case: str = case) -> None:
+            ctx.checkpoint(lambda: _results(cfg, {**runs, case: r}, {}, T)[0])
+
+        try:
+            runs[case] = simulate_rov_system(
+                system, x0, controllers(case == "locked"), T, _sensors(cfg),
+                macro_step=s.step_s, dt_out=cfg.outputs.dt_s, seed=cfg.sensors.seed,
+                progress=prog, should_stop=ctx.should_stop, on_checkpoint=checkpoint,
+                checkpoint_every_s=ctx.checkpoint_interval_s)
+        except StepTooLargeError as e:
+            raise SimulationError(f"{case}: {e}", "simulation.step_s",
+                                  value=s.step_s, allowed=f"<= {e.bound:.4g} s") from None
+        except SimulationDivergedError as e:
+            part = e.partial
+            keep = ({**runs, case: part} if part is not None and part.t.size else runs)
+            raise SimulationError(
+                f"{case}: {e}", "simulation.step_s", value=s.step_s,
+                allowed="a smaller macro step or milder controller gains",
+                partial=(lambda keep=keep: _results(cfg, keep, {}, T)[0]) if keep else None,
+                time_s=e.t) from None
         walls[case] = time.perf_counter() - w0
         if not runs[case].complete:
             break
+    ds, summary = _results(cfg, runs, walls, T)
+    complete = all(r.complete for r in runs.values()) and len(runs) == 2
+    # an interrupted run's figures are drawn by the scenario layer after it saved the data
+    return RunResult(ds, summary, plot(ds) if complete else {}, complete=complete)
+
+
+def _results(cfg: Config, runs: dict, walls: dict, T: float) -> tuple:
+    """Dataset and summary of the runs made (over the samples every run has)."""
+    from seamanip import frames as fr
+    from seamanip.control.stabilise import look_at_rotation
+
     if cfg.stabiliser.mode == "point":
         tgt = np.asarray(cfg.stabiliser.target_ned_m, float)
 
@@ -322,6 +353,8 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                                      f"joint motor voltages, {case}", ("time", "joint"))
         series[f"position_ned_{case}"] = (r.outputs["position_ned"][:n], "m",
                                           f"hull position NED, {case}", ("time", "axis"))
+        if n == 0:
+            continue
         summary[case] = {
             "camera_error_rms_deg": float(np.rad2deg(np.sqrt(np.mean(ang**2)))),
             "camera_error_max_deg": float(np.rad2deg(ang.max())),
@@ -331,9 +364,10 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             "max_abs_joint_voltage_V": np.abs(r.commands["V_joint"][:n]).max(axis=0).tolist(),
             "depth_change_m": float(r.outputs["position_ned"][n - 1, 2]
                                     - r.outputs["position_ned"][0, 2]),
-            "wall_time_s": walls[case],
+            "input_saturation_s": {k: float(v) for k, v in r.saturation_s.items()},
+            "wall_time_s": walls.get(case),
         }
-    if "stabilised" in summary:
+    if "stabilised" in summary and "locked" in summary:
         summary["rms_ratio_locked_over_stabilised"] = (
             summary["locked"]["camera_error_rms_deg"]
             / max(summary["stabilised"]["camera_error_rms_deg"], 1e-300))
@@ -344,8 +378,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         attrs={"title": "paper 000 ROV: camera stabilisation, locked vs stabilised platform",
                "frames": "internal NED world, FRD body, ZYX Euler angles",
                "description": cfg.description})
-    complete = all(r.complete for r in runs.values()) and len(runs) == 2
-    return RunResult(ds, summary, plot(ds), complete=complete)
+    return ds, summary
 
 
 def plot(dataset) -> dict:

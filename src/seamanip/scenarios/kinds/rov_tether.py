@@ -283,19 +283,52 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     n_out = max(1, int(round(duration / cfg.outputs.dt_s)))
     t = np.linspace(0.0, n_out * cfg.outputs.dt_s, n_out + 1)
     ctx.progress(0.0, "tether static equilibrium solved")
+    from seamanip.tether.payout import PayoutDivergedError
+
+    def to_dataset(runr):
+        return _dataset(cfg, vm, winch, runr)
+
+    def on_sample(build) -> None:
+        ctx.checkpoint(lambda: to_dataset(build()))
+
     try:
         runr = simulate_payout(tm, winch, sol.y, [0.0, L0, 0.0], t,
                                lambda _t: TetherInputs(top_pos=top),
                                lambda _t: WinchCommand("length", target),
                                should_stop=ctx.should_stop, body=body,
-                               coupling_dt=cfg.simulation.step_s or None)
-    except RuntimeError as e:
-        if "non-finite" not in str(e):
-            raise
+                               coupling_dt=cfg.simulation.step_s or None,
+                               on_sample=on_sample)
+    except PayoutDivergedError as e:
         raise SimulationError(f"the run diverged: {e}", "simulation.step_s",
                               value=cfg.simulation.step_s,
-                              allowed="a smaller coupling step") from None
+                              allowed="a smaller coupling step",
+                              partial=lambda build=e.partial: to_dataset(build()),
+                              time_s=e.t) from None
     ctx.progress(1.0, "done")
+    t = runr.t
+    X = runr.body
+    ds = to_dataset(runr)
+    pos = X[:, :3]
+    summary = {
+        "simulated_time_s": float(t[-1]),
+        "peak_tension_winch_N": float(np.max(runr.top_tension)),
+        "peak_tension_vehicle_N": float(np.max(runr.bottom_tension)),
+        "final_tension_winch_N": float(runr.top_tension[-1]),
+        "final_tension_vehicle_N": float(runr.bottom_tension[-1]),
+        "initial_length_m": float(L0),
+        "final_length_m": float(runr.length[-1]),
+        "paid_out_m": float(runr.length[-1] - L0),
+        "final_n_segments": int(runr.n_segments[-1]),
+        "vehicle_travel_m": float(np.linalg.norm(pos[-1] - pos[0])),
+        "vehicle_depth_change_m": float(pos[-1, 2] - pos[0, 2]),
+        "time_step_s": float(runr.dt),
+        "coupling_step_s": float(cfg.simulation.step_s or runr.dt),
+    }
+    return RunResult(ds, summary, {}, complete=len(t) == n_out + 1)
+
+
+def _dataset(cfg: Config, vm: rv.RovModel, winch: Winch, runr):
+    """The results dataset of a (partial) payout run."""
     t = runr.t
     X = runr.body
     R = frames.quat_to_matrix(X[:, 3:7])
@@ -303,7 +336,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     M_T = np.cross(vm.rov.tether_point, F_T)
     rpy = frames.quat_to_rpy(X[:, 3:7])
     n_nodes = runr.nodes.shape[1]
-    ds = time_series_dataset(
+    return time_series_dataset(
         t,
         {
             "tether_nodes_ned": (runr.nodes, "m", "tether node positions, NED (node 0 at the "
@@ -331,23 +364,6 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                "coupling_dt_s": float(cfg.simulation.step_s),
                "locked_dofs": ",".join(rv.DOF_NAMES[i] for i in vm.locked_dofs) or "none"},
     )
-    pos = X[:, :3]
-    summary = {
-        "simulated_time_s": float(t[-1]),
-        "peak_tension_winch_N": float(np.max(runr.top_tension)),
-        "peak_tension_vehicle_N": float(np.max(runr.bottom_tension)),
-        "final_tension_winch_N": float(runr.top_tension[-1]),
-        "final_tension_vehicle_N": float(runr.bottom_tension[-1]),
-        "initial_length_m": float(L0),
-        "final_length_m": float(runr.length[-1]),
-        "paid_out_m": float(runr.length[-1] - L0),
-        "final_n_segments": int(runr.n_segments[-1]),
-        "vehicle_travel_m": float(np.linalg.norm(pos[-1] - pos[0])),
-        "vehicle_depth_change_m": float(pos[-1, 2] - pos[0, 2]),
-        "time_step_s": float(runr.dt),
-        "coupling_step_s": float(cfg.simulation.step_s or runr.dt),
-    }
-    return RunResult(ds, summary, {}, complete=len(t) == n_out + 1)
 
 
 def plot(dataset) -> dict:

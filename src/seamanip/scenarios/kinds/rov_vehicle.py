@@ -22,10 +22,10 @@ from seamanip.scenarios.schema import (
     Duration,
     FiniteFloat,
     HeadingDeg,
+    InertiaMatrix3,
     NonNegativeFloat,
     NonZeroVector3,
     PositiveFloat,
-    SPDMatrix3,
     SymmetricPSDMatrix6,
     TimeStep,
     Vector3,
@@ -73,7 +73,7 @@ class Vehicle(ScenarioModel):
                                                description="override: displaced volume")
     r_g_m: Vector3 | None = param(None, unit="m", description="override: CG, body FRD")
     r_b_m: Vector3 | None = param(None, unit="m", description="override: CB, body FRD")
-    inertia_cg_kg_m2: SPDMatrix3 | None = param(
+    inertia_cg_kg_m2: InertiaMatrix3 | None = param(
         None, unit="kg m2", description="override: inertia about CG (3x3 or its diagonal)")
     added_mass: SymmetricPSDMatrix6 | None = param(
         None, unit="kg, kg m, kg m2", description="override: 6x6 added mass about the origin")

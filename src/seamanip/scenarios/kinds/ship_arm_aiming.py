@@ -141,10 +141,48 @@ class Config(ScenarioModel):
         if s.step_s > 1.0 / self.controller.rate_hz + 1e-12:
             raise scenario_error("integration step longer than the controller period",
                                  "step_s <= 1 / rate_hz", "simulation.step_s", s.step_s)
+        c = self.controller
+        rho = sampled_servo_radius(c.omega_n_rad_s, c.zeta, 1.0 / c.rate_hz)
+        if rho >= 1.0:
+            w_max = c.rate_hz * min(1.0 / c.zeta, 4.0 * c.zeta)
+            raise scenario_error(
+                f"the sampled servo is unstable at {c.rate_hz:g} Hz (spectral radius "
+                f"{rho:.3g} of its error dynamics under zero-order hold)",
+                f"omega_n_rad_s < {w_max:.4g} (rate_hz * min(1 / zeta, 4 zeta)), or a higher "
+                "controller.rate_hz", "controller.omega_n_rad_s", c.omega_n_rad_s)
         if self.sea.lead_in_s < 100.0:
             raise scenario_error("lead-in shorter than the study's 100 s excitation ramp",
                                  ">= 100 s", "sea.lead_in_s", self.sea.lead_in_s)
         return self
+
+
+def sampled_servo_radius(omega_n: float, zeta: float, period: float) -> float:
+    """Spectral radius of the computed-torque servo's error dynamics, sampled with ZOH.
+
+    The controller makes the joint acceleration ``v = -omega_n^2 e - 2 zeta omega_n e'``
+    from the state sampled every ``period`` and holds it: over one period
+    ``e_{k+1} = e_k + T e'_k + T^2 v_k / 2``, ``e'_{k+1} = e'_k + T v_k``. The loop is stable
+    iff the radius is below 1; by the Jury criterion this is ``zeta omega_n T < 1`` and
+    ``omega_n T < 4 zeta`` (derived here; exact for the linearised joint, necessary for the
+    arm, whose sensor delay and ship motion only add to it).
+
+    Parameters
+    ----------
+    omega_n : float
+        Error bandwidth [rad/s].
+    zeta : float
+        Error damping ratio [1].
+    period : float
+        Controller period ``1 / rate_hz`` [s].
+
+    Returns
+    -------
+    float
+        Largest eigenvalue magnitude of the one-period transition matrix.
+    """
+    kp, kd, T = omega_n**2, 2.0 * zeta * omega_n, period
+    A = np.array([[1.0 - kp * T * T / 2.0, T - kd * T * T / 2.0], [-kp * T, 1.0 - kd * T]])
+    return float(np.max(np.abs(np.linalg.eigvals(A))))
 
 
 def ship_motion(cfg: Config):
@@ -191,7 +229,8 @@ def _sensors(cfg: Config):
             Sensor("qd", noise_std=s.joint_rate_noise_rad_s)]
 
 
-def run_cases(cfg: Config, motion, progress=None, should_stop=None) -> dict:
+def run_cases(cfg: Config, motion, progress=None, should_stop=None, checkpoint=None,
+              checkpoint_every_s: float = 2.0) -> dict:
     """The three runs on a given ship motion (see module docstring).
 
     Parameters
@@ -204,6 +243,11 @@ def run_cases(cfg: Config, motion, progress=None, should_stop=None) -> dict:
         ``progress(fraction, message)``.
     should_stop : callable, optional
         ``should_stop() -> bool``, polled to end the runs early.
+    checkpoint : callable, optional
+        ``checkpoint(runs_so_far)`` with the cases done and the running one so far (the
+        same dict as returned), at most every ``checkpoint_every_s`` of wall time.
+    checkpoint_every_s : float
+        Wall time between two checkpoints [s].
 
     Returns
     -------
@@ -248,18 +292,35 @@ def run_cases(cfg: Config, motion, progress=None, should_stop=None) -> dict:
         from seamanip.scenarios.base import SimulationError
         from seamanip.sim.loop import SimulationDivergedError
 
+        def entry(res):
+            lg = res.logs["aiming"]
+            return res, lg.t, lg.commands["tau"]
+
+        def cp(res, case: str = case) -> None:
+            checkpoint({**out, case: entry(res)})
+
         try:
             res = simulate_closed_loop(arm_plant(chain, sig, target), np.r_[q0, 0.0, 0.0],
                                        [ctrl], s.duration_s, _sensors(cfg), dt_out=cfg.outputs.dt_s,
                                        fixed_dt=s.step_s, seed=cfg.sensors.seed, progress=prog,
-                                       should_stop=should_stop)
+                                       should_stop=should_stop,
+                                       on_checkpoint=None if checkpoint is None else cp,
+                                       checkpoint_every_s=checkpoint_every_s)
         except SimulationDivergedError as e:
+            from seamanip.control.interface import ClosedLoopResult
+
+            keep = dict(out)
+            p = e.partial
+            if p is not None and p.t.size:
+                keep[case] = entry(ClosedLoopResult(p.t, p.x, p.inputs, p.outputs, p.logs,
+                                                    p.n_rhs, False))
             raise SimulationError(f"{case}: {e}", "controller.omega_n_rad_s",
                                   value=c.omega_n_rad_s,
                                   allowed="a servo bandwidth the RK4 step resolves "
-                                  "(omega_n * step_s well below 2.8)", time_s=e.t) from None
-        lg = res.logs["aiming"]
-        out[case] = (res, lg.t, lg.commands["tau"])
+                                  "(omega_n * step_s well below 2.8)", time_s=e.t,
+                                  partial=(lambda keep=keep: dataset(cfg, keep, motion))
+                                  if keep else None) from None
+        out[case] = entry(res)
         if not res.complete:
             break
     return out
@@ -286,6 +347,11 @@ def summarise(cfg: Config, runs: dict) -> dict:
     for case, (res, tt, tau) in runs.items():
         e = np.rad2deg(res.outputs["pointing_error"][res.t >= settle, 0])
         tk = tau[tt >= settle]
+        if not (e.size and tk.size):  # stopped (Ctrl-C) before the settling time
+            summ[case] = {"pointing_error_rms_deg": None, "pointing_error_max_deg": None,
+                          "torque": {j: {"max_abs_torque_Nm": None, "rms_torque_Nm": None}
+                                     for j in JOINTS}}
+            continue
         summ[case] = {
             "pointing_error_rms_deg": float(np.sqrt(np.mean(e**2))),
             "pointing_error_max_deg": float(e.max()),
@@ -299,12 +365,18 @@ def summarise(cfg: Config, runs: dict) -> dict:
             for j in JOINTS:
                 d = summ[case]["torque"][j]
                 for key in ("max_abs_torque_Nm", "rms_torque_Nm"):
+                    if d[key] is None or ref[j][key] is None:
+                        d[key.replace("_Nm", "_increment_Nm")] = None
+                        d[key.replace("_Nm", "_increment_pct")] = None
+                        continue
                     inc = d[key] - ref[j][key]
                     d[key.replace("_Nm", "_increment_Nm")] = inc
                     r0 = ref[j][key]
                     d[key.replace("_Nm", "_increment_pct")] = (
                         100.0 * inc / r0 if r0 > 1e-9 else None)  # None: zero reference
-    if "tracking" in summ and "feedforward" in summ:
+    if "tracking" in summ and "feedforward" in summ and None not in (
+            summ["tracking"]["pointing_error_rms_deg"],
+            summ["feedforward"]["pointing_error_rms_deg"]):
         summ["rms_ratio_tracking_over_feedforward"] = (
             summ["tracking"]["pointing_error_rms_deg"]
             / max(summ["feedforward"]["pointing_error_rms_deg"], 1e-300))
@@ -330,10 +402,38 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             update={"duration_s": min(cfg.simulation.duration_s, 5.0)})})
     ctx.progress(0.0, "ship motion (Cummins)")
     motion = ship_motion(cfg)
-    runs = run_cases(cfg, motion, ctx.progress, ctx.should_stop)
+
+    def checkpoint(runs: dict) -> None:
+        ctx.checkpoint(lambda: dataset(cfg, runs, motion))
+
+    runs = run_cases(cfg, motion, ctx.progress, ctx.should_stop, checkpoint,
+                     ctx.checkpoint_interval_s)
     summary = summarise(cfg, runs)
+    ds = dataset(cfg, runs, motion)
+    complete = all(r[0].complete for r in runs.values()) and len(runs) == 3
+    # an interrupted run's figures are drawn by the scenario layer after it saved the data
+    return RunResult(ds, summary, plot(ds) if complete else {}, complete=complete)
+
+
+def dataset(cfg: Config, runs: dict, motion):
+    """The results dataset of the runs made, over the samples every run has.
+
+    Parameters
+    ----------
+    cfg : Config
+        The validated scenario.
+    runs : dict
+        Output of :func:`run_cases` (or the part of it done so far).
+    motion : ShipMotion
+        The ship motion the runs used.
+
+    Returns
+    -------
+    xarray.Dataset
+        Per case pointing error, joint angles and torques; the ship motion at the samples.
+    """
     n = min(r[0].t.size for r in runs.values())
-    t = runs["undisturbed"][0].t[:n]
+    t = next(iter(runs.values()))[0].t[:n]
     series = {}
     for case, (res, _, _) in runs.items():
         series[f"pointing_error_{case}"] = (res.outputs["pointing_error"][:n, 0], "rad",
@@ -345,13 +445,11 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         *motion.pos.T, *motion.rpy.T)], axis=1)
     series["ship_motion"] = (ship, "1", "ship reference point position [m] and ZYX angles "
                              "[rad], paper 001 Z-up frame", ("time", "dof"))
-    ds = time_series_dataset(t, series, {
+    return time_series_dataset(t, series, {
         "joint": (list(JOINTS), "1", "arm joint"),
         "dof": (["surge", "sway", "heave", "roll", "pitch", "yaw"], "1", "ship dof")},
         attrs={"title": "paper 001 arm aimed at a sea-surface target",
                "sea_case": cfg.sea.case_name, "description": cfg.description})
-    complete = all(r[0].complete for r in runs.values()) and len(runs) == 3
-    return RunResult(ds, summary, plot(ds), complete=complete)
 
 
 def plot(dataset) -> dict:

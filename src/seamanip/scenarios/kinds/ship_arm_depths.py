@@ -295,7 +295,8 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     cfg : Config
     ctx : RunContext
         ``quick`` uses ``sea.quick_lead_in_s``; ``progress`` gets one step per case;
-        ``should_stop`` is checked between cases (the cases done are returned).
+        ``should_stop`` is checked between cases (the cases done are returned);
+        ``checkpoint`` receives the dataset of the cases done after each case.
 
     Returns
     -------
@@ -320,11 +321,24 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     def prog_main(f: float, m: str = "") -> None:
         ctx.progress(share * f, m)
 
-    ds = sas.depth_study(study, dbs, progress=prog_main, should_stop=ctx.should_stop)
-    done = [c for c in study.cases if c.name in ds["case"].values.tolist()]
+    k_out = int(round(cfg.outputs.dt_s / cfg.simulation.step_s))
+
+    def stored(ds):  # what results.nc keeps: every k-th sample
+        return ds.isel(time=slice(None, None, k_out)) if k_out > 1 else ds
+
+    def with_attrs(ds):
+        done = [c for c in study.cases if c.name in ds["case"].values.tolist()]
+        ds.attrs["quick"] = int(bool(ctx.quick))
+        ds.attrs["databases"] = [str(paths[c.name]) for c in done]
+        return ds, done
+
+    def on_case(build) -> None:  # a checkpoint per finished case: the cases done so far
+        ctx.checkpoint(lambda: stored(with_attrs(build())[0]))
+
+    ds = sas.depth_study(study, dbs, progress=prog_main, should_stop=ctx.should_stop,
+                         on_case=on_case)
+    ds, done = with_attrs(ds)
     complete = len(done) == len(study.cases)
-    ds.attrs["quick"] = int(bool(ctx.quick))
-    ds.attrs["databases"] = [str(paths[c.name]) for c in done]
     t7 = sas.table7(ds)
     summary: dict[str, object] = dict(t7)
     # flat per-joint lists for sweeps (seamanip.studies.sweep.combine: a `joint` dimension;
@@ -368,11 +382,9 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                            "peak_frequency_rad_s": c.peak_frequency_rad_s,
                            "gamma": c.gamma, "peak_kh": c.peak_kh()} for c in done},
     }
-    figures = plot(ds) if cfg.outputs.figures else {}
-    k = int(round(cfg.outputs.dt_s / cfg.simulation.step_s))
-    if k > 1:  # the statistics above used every step; the file keeps every k-th sample
-        ds = ds.isel(time=slice(None, None, k))
-    return RunResult(ds, summary, figures, complete=complete)
+    # an interrupted run's figures are drawn by the scenario layer after it saved the data
+    figures = plot(ds) if cfg.outputs.figures and complete else {}
+    return RunResult(stored(ds), summary, figures, complete=complete)
 
 
 # ---------------------------------------------------------------------------------------

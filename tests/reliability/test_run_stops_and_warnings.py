@@ -1,0 +1,115 @@
+"""How a run ends: numerical warnings, Ctrl-C while writing, the sampled-servo bound.
+
+* numpy's floating-point warnings while a run blows up must not turn the one-line error
+  into a dozen lines (they are gathered into one note when the run completes);
+* a Ctrl-C that arrives while the finished results are being written waits for the
+  write: the complete results are kept (not only the last checkpoint);
+* ``ship_arm_aiming``: a servo bandwidth whose sampled loop is unstable is refused by
+  ``check`` (it used to diverge after the ship-motion stage, at run time).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import os
+import signal
+import warnings
+
+import numpy as np
+import pytest
+
+from seamanip.cli import main
+from seamanip.scenarios.base import SimulationError
+from seamanip.scenarios.kinds import oscillator
+from seamanip.scenarios.kinds.ship_arm_aiming import sampled_servo_radius
+
+SHORT = 'kind = "oscillator"\n[integration]\nduration_s = 0.2\n'
+
+
+def call(argv):
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = main(argv)
+    return rc, out.getvalue(), err.getvalue()
+
+
+def _overflow() -> None:
+    with np.errstate(over="warn"):
+        np.array([1e308]) * np.array([10.0])  # RuntimeWarning: overflow
+
+
+def test_blow_up_with_numpy_warnings_is_one_line(tmp_path, monkeypatch):
+    def run(cfg, ctx):
+        _overflow()
+        with np.errstate(invalid="warn"):
+            np.array([np.inf]) - np.array([np.inf])  # RuntimeWarning: invalid value
+        raise SimulationError("state became non-finite at t = 0.1 s", "integration.dt_s",
+                              value=cfg.integration.dt_s, allowed="a smaller step")
+
+    monkeypatch.setattr(oscillator, "run", run)
+    f = tmp_path / "s.toml"
+    f.write_text(SHORT)
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")  # as a user's interpreter shows them
+        rc, so, se = call(["run", str(f), "--out", str(tmp_path / "o"), "--quiet"])
+    assert rc == 2 and se.count("\n") == 1, se
+    assert "integration.dt_s" in se and "RuntimeWarning" not in se and "overflow" not in se, se
+
+
+def test_completed_run_with_numpy_warnings_gets_one_note(tmp_path, monkeypatch):
+    real = oscillator.run
+
+    def run(cfg, ctx):
+        _overflow()
+        return real(cfg, ctx)
+
+    monkeypatch.setattr(oscillator, "run", run)
+    f = tmp_path / "s.toml"
+    f.write_text(SHORT)
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        rc, so, se = call(["run", str(f), "--out", str(tmp_path / "o"), "--quiet"])
+    assert rc == 0 and se == "", se
+    listed = json.loads((tmp_path / "o" / "summary.json").read_text())["numerical_warnings"]
+    assert len(listed) == 1 and "overflow" in listed[0], listed
+
+
+def test_ctrl_c_while_writing_keeps_the_complete_results(tmp_path, monkeypatch):
+    """SIGINT during the write of DIR (after the run finished) waits for the write."""
+    from seamanip.scenarios import run as run_mod
+    from seamanip.sim.results import read_netcdf
+
+    real_write = run_mod.write_directory
+
+    def write_directory(*a, **k):
+        os.kill(os.getpid(), signal.SIGINT)  # the user's Ctrl-C arrives now
+        return real_write(*a, **k)
+
+    monkeypatch.setattr(run_mod, "write_directory", write_directory)
+    f = tmp_path / "s.toml"
+    f.write_text(SHORT)
+    out = tmp_path / "o"
+    rc, so, se = call(["run", str(f), "--out", str(out), "--quiet"])
+    assert rc == 130, se  # interrupted, as asked ...
+    ds = read_netcdf(out / "results.nc")  # ... but the finished run is kept whole
+    assert ds.attrs["complete"] == 1 and ds.sizes["time"] == 201
+    assert not (tmp_path / "o.partial").exists()
+
+
+@pytest.mark.parametrize("zeta", [0.3, 0.5, 0.7, 1.0, 1.5])
+def test_sampled_servo_bound_is_the_jury_bound(zeta):
+    """Spectral radius crosses 1 at omega_n T = min(1 / zeta, 4 zeta) (Jury criterion),
+    checked against the recursion itself (its error growth over many periods)."""
+    T = 0.02
+    bound = min(1.0 / zeta, 4.0 * zeta) / T
+    assert sampled_servo_radius(0.98 * bound, zeta, T) < 1.0
+    assert sampled_servo_radius(1.02 * bound, zeta, T) > 1.0
+    for w, grows in ((0.98 * bound, False), (1.02 * bound, True)):
+        kp, kd = w * w, 2 * zeta * w
+        e, ed = 1e-3, 0.0
+        for _ in range(3000):  # the zero-order-hold recursion of the servo's error
+            v = -kp * e - kd * ed
+            e, ed = e + T * ed + 0.5 * T * T * v, ed + T * v
+        assert (not abs(e) < 1e-3) == grows, (zeta, w, e)  # nan after overflow: grew
