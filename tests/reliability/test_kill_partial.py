@@ -1,7 +1,8 @@
 """SIGKILL or Ctrl-C a run of every kind at a random moment: what is kept is an exact prefix.
 
 For each kind a short scenario (:data:`RUNS`, written into the test's directory) is run
-uninterrupted in this process: the reference. Then
+uninterrupted in this process (the data of ``seamanip run``, without figures): the
+reference. Then
 
 * **SIGKILL**: a second run, in its own process group, is killed with SIGKILL at a random
   wall time after its first checkpoint. ``DIR.partial/results.nc`` must open with plain
@@ -39,8 +40,10 @@ from pathlib import Path
 import pytest
 import xarray as xr
 
-from seamanip.cli import main
+from seamanip.scenarios.load import load_scenario
 from seamanip.scenarios.registry import KINDS
+from seamanip.scenarios.run import execute
+from seamanip.sim.results import write_netcdf
 
 ROOT = Path(__file__).resolve().parents[2]
 SCEN = ROOT / "scenarios"
@@ -68,6 +71,9 @@ RUNS = {
                                   ("segments = 50", "segments = 10")),
     "ship_arm_aiming": _variant("ship_arm_aiming", ("duration_s = 60.0", "duration_s = 3.0"),
                                 ("lead_in_s = 400.0", "lead_in_s = 100.0")),
+    "ship_rov": _variant("chain/ship_rov_deployed", ("duration_s = 120.0", "duration_s = 1.5"),
+                         ("settle_s = 10.0", "settle_s = 0.5"),
+                         ("lead_in_s = 100.0", "lead_in_s = 40.0")),
     "ship_arm_depths": _variant("ship_arm_depths", ("lead_in_s = 400.0", "lead_in_s = 60.0"),
                                 ("ramp_s = 100.0", "ramp_s = 30.0"),
                                 ("quick_lead_in_s = 200.0", "quick_lead_in_s = 60.0"),
@@ -85,7 +91,7 @@ CASE_BY_CASE = {"rov_camera_stabilised": "_locked", "ship_arm_aiming": "_undistu
 #: study between cases (a case is one Cummins run); the save comes before the figures.
 #: Generous bounds: the suite runs on a loaded machine.
 CTRL_C_SAVE_S = {"ship_arm_depths": 60.0}
-CTRL_C_SAVE_DEFAULT_S = 5.0
+CTRL_C_SAVE_DEFAULT_S = 10.0
 
 SEED = int(os.environ.get("SEAMANIP_KILL_SEED", time.time_ns() % 2**32))
 
@@ -97,19 +103,23 @@ def test_every_kind_is_covered():
 
 
 def _reference(kind: str, tmp: Path) -> tuple[Path, xr.Dataset, float]:
+    """The scenario file and the uninterrupted run's results (as written and read back)."""
     f = tmp / f"{kind}.toml"
     f.write_text(RUNS[kind])
     if kind not in _REFS:
-        ref_dir = tmp / "ref"
         t0 = time.monotonic()
-        assert main(["run", str(f), "--out", str(ref_dir), "--quiet"]) == 0
+        result = execute(load_scenario(f), figures=False)  # the data of `seamanip run`
         wall = time.monotonic() - t0
-        with xr.open_dataset(ref_dir / "results.nc", engine="h5netcdf") as ds:
+        assert result.complete, kind
+        ref_file = write_netcdf(result.dataset, tmp / "ref" / "results.nc")
+        with xr.open_dataset(ref_file, engine="h5netcdf") as ds:
             _REFS[kind] = (ds.load(), wall)
     return f, *_REFS[kind]
 
 
 def _same(a: xr.Variable, b: xr.Variable) -> bool:
+    if a.dtype.kind in "USO" and b.dtype.kind in "USO":  # labels: the width may differ
+        return a.shape == b.shape and a.values.tolist() == b.values.tolist()
     return a.dtype == b.dtype and a.shape == b.shape and a.values.tobytes() == b.values.tobytes()
 
 
@@ -161,15 +171,17 @@ def _interrupt(f: Path, out: Path, wall: float, sig: int, rng: random.Random, wh
     the signal to the next save (``DIR.partial`` rewritten or ``DIR`` written) and to the
     exit."""
     partial = out.parent / f"{out.name}.partial" / "results.nc"
-    for attempt in range(4):
+    span = wall  # how long a run goes on after its first checkpoint (first guess)
+    for _attempt in range(4):
         p = _start(f, out, interval_s)
         t_sig = t_saved = None
         try:
             t_start = time.monotonic()
             while not partial.exists() and p.poll() is None:
-                assert time.monotonic() - t_start < 300, why
+                assert time.monotonic() - t_start < 600, why
                 time.sleep(0.01)
-            time.sleep(rng.uniform(0.0, 0.8 * wall / (attempt + 1)))
+            t_cp = time.monotonic()
+            time.sleep(rng.uniform(0.0, 0.8 * span))
             if p.poll() is None:
                 m0 = _mtime(partial)
                 t_sig = time.monotonic()
@@ -188,7 +200,8 @@ def _interrupt(f: Path, out: Path, wall: float, sig: int, rng: random.Random, wh
             and (out / "results.nc").exists() and not partial.parent.exists())
         if t_sig is not None and not finished:
             return p, so, se, (t_saved or t_end) - t_sig, t_end - t_sig
-        assert finished, (p.returncode, se, why)  # finished before the signal: try earlier
+        assert finished, (p.returncode, se, why)  # finished before the signal: try earlier,
+        span = min(span, t_end - t_cp) / 2  # within what this run took after its checkpoint
         shutil.rmtree(out)
     pytest.fail(f"the run always finished before the signal {why}")
 

@@ -113,3 +113,32 @@ def test_sampled_servo_bound_is_the_jury_bound(zeta):
             v = -kp * e - kd * ed
             e, ed = e + T * ed + 0.5 * T * T * v, ed + T * v
         assert (not abs(e) < 1e-3) == grows, (zeta, w, e)  # nan after overflow: grew
+
+
+def test_rov_camera_saturated_drive_is_reported_as_such_not_as_kilovolts(tmp_path):
+    """A pan faster than the drives can follow with kp_V_rad = 1e7: the drives clip the
+    demand to their bus voltage (the physics always did); the results now say so: the
+    applied voltage stays within the supply and the summary gives the fraction of samples
+    at the limit (the servo's demand is kept beside it)."""
+    from pathlib import Path
+
+    from seamanip.scenarios.base import RunContext
+    from seamanip.scenarios.kinds import rov_camera
+    from seamanip.scenarios.load import load_scenario
+
+    root = Path(__file__).resolve().parents[2]
+    text = (root / "scenarios" / "rov_camera_pan.toml").read_text()
+    f = tmp_path / "gain.toml"
+    f.write_text(text.replace("kp_V_rad = 300.0", "kp_V_rad = 1e7")
+                 .replace("q_omega_rad_s = [0.5, 0.0, 0.0]", "q_omega_rad_s = [20.0, 0.0, 0.0]")
+                 .replace("duration_s = 30.0", "duration_s = 0.5"))
+    sc = load_scenario(f)
+    r = rov_camera.run(sc.config, RunContext())
+    system, _, _ = rov_camera.build(sc.config)
+    v_sup = np.array([d.motor.V_supply for d in system.rmp.drives])
+    demand, applied = r.dataset["V_joint"].values, r.dataset["V_joint_applied"].values
+    assert np.abs(demand).max() > 100 * v_sup.max()  # what the servo asks for
+    assert np.all(np.abs(applied) <= v_sup + 1e-12)  # what the motors get
+    frac = r.summary["joint_voltage_saturated_fraction"]
+    assert frac[0] > 0.5, frac  # joint 1 tracks the pan command at the limit
+    np.testing.assert_array_equal(frac, np.mean(np.abs(demand) > v_sup, axis=0))

@@ -312,26 +312,37 @@ CORPUS = {
     "dotted_key_5000": (OSC + ".".join(["a"] * DEEP) + " = 1\n", ["nested too deeply"]),
     "table_header_5000": (OSC + "[" + ".".join(["a"] * DEEP) + "]\n", ["nested too deeply"]),
     # item 7: a step and a duration: the duration a whole number of steps, in every kind
-    "osc_dt_not_dividing_duration": (OSC + "[integration]\ndt_s = 0.3\nduration_s = 1.0\n",
-                                     ["integration.dt_s", "whole number of steps"]),
+    "osc_step_not_dividing_duration": (OSC + "[simulation]\nstep_s = 0.3\nduration_s = 1.0\n",
+                                       ["simulation.step_s", "whole number of steps"]),
     **{f"{kind}_output_dt_not_dividing_duration": (
-        f'kind = "{kind}"\n[simulation]\nduration_s = 10.0\noutput_dt_s = 0.3\n',
-        ["simulation.output_dt_s", "whole number of steps", "got 0.3"])
+        f'kind = "{kind}"\n[simulation]\nduration_s = 10.0\n[outputs]\ndt_s = 0.3\n',
+        ["outputs.dt_s", "whole number of steps", "got 0.3"])
        for kind in ("rov_vehicle", "rov_camera", "rov_camera_stabilised", "rov_tether_payout",
                     "ship_arm_aiming")},
     "assembly_output_dt_not_dividing_duration": (
-        _SCEN("assembly_bluerov2_arm").replace("output_dt_s = 0.1", "output_dt_s = 0.3"),
-        ["simulation.output_dt_s", "whole number of steps"]),
+        _SCEN("assembly_bluerov2_arm").replace("[outputs]\ndt_s = 0.1", "[outputs]\ndt_s = 0.3"),
+        ["outputs.dt_s", "whole number of steps"]),
     "aiming_step_longer_than_duration": (
         'kind = "ship_arm_aiming"\n[simulation]\nduration_s = 10.0\nstep_s = 20.0\n',
         ["simulation.step_s", "step longer than the duration"]),
     "payout_coupling_longer_than_duration": (
-        'kind = "rov_tether_payout"\n[simulation]\nduration_s = 1.0\ncoupling_dt_s = 2.0\n',
-        ["simulation.coupling_dt_s", "step longer than the duration"]),
+        'kind = "rov_tether_payout"\n[simulation]\nduration_s = 1.0\nstep_s = 2.0\n',
+        ["simulation.step_s", "step longer than the duration"]),
     "inertia_100_1_1_assembly_link": (
         _SCEN("assembly_bluerov2_arm").replace("inertia_kg_m2 = [2e-4, 9.5e-3, 9.5e-3]",
                                                "inertia_kg_m2 = [100.0, 1.0, 1.0]"),
         ["chains[0].dh[0].inertia_kg_m2", "triangle inequality"]),
+    # item 2: tolerances that let the error be the size of the motion; a stiff system for
+    # an explicit method (minutes of steps, silently)
+    "rtol_atol_1": (OSC + '[simulation]\nmethod = "dop853"\nrtol = 1.0\natol = 1.0\n',
+                    ["simulation.rtol", "<= 0.01"]),
+    "atol_1_m": (OSC + '[simulation]\nmethod = "dop853"\natol = 1.0\n',
+                 ["simulation.atol", "0.1 % of the motion"]),
+    "rov_vehicle_rtol_1": ('kind = "rov_vehicle"\n[simulation]\nrtol = 1.0\n',
+                           ["simulation.rtol", "<= 0.01"]),
+    "stiff_dop853": (OSC + "[system]\nstiffness_N_m = 1e12\ndamping_ratio = 1.0\n"
+                     '[simulation]\nmethod = "dop853"\nduration_s = 1.0\n',
+                     ["simulation.method", "stiff", "radau"]),
     # item 3: a servo bandwidth its sampled loop cannot hold (diverged at run time)
     "aiming_omega_n_2000": ('kind = "ship_arm_aiming"\n[controller]\nomega_n_rad_s = 2000.0\n',
                             ["controller.omega_n_rad_s", "unstable", "omega_n_rad_s < 50"]),

@@ -58,7 +58,7 @@ def test_not_hdf5_truncated_and_missing_variable(tmp_path):
     (d / "results.nc").write_bytes(full[: len(full) // 2])
     one_line(*call(["plot", str(d)])[::2], "cannot read results.nc")
     write_netcdf(ds, d / "results.nc")  # complete, but lacks what the oscillator plots
-    one_line(*call(["plot", str(d)])[::2], "cannot be plotted", "missing")
+    one_line(*call(["plot", str(d)])[::2], "cannot be plotted", "variable 'x_exact' missing")
 
 
 def test_bad_mathtext_and_control_characters_in_labels_are_plain_text(tmp_path):

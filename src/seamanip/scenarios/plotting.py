@@ -7,6 +7,7 @@ of every time series (one panel per variable, labelled with long_name and units)
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -137,8 +138,12 @@ def replot(directory: Path, *, allow_large: bool = False) -> list[Path]:
     except OSError as e:
         raise output_error(e, directory, "cannot write the figures") from None
     except (KeyError, ValueError, TypeError, IndexError, AttributeError) as e:
-        what = f"variable {e.args[0]!r} missing" if isinstance(e, KeyError) and e.args else (
-            f"{type(e).__name__}: {e}")
+        what = f"{type(e).__name__}: {e}"
+        if isinstance(e, KeyError) and e.args:
+            name = str(e.args[0])
+            # xarray's KeyError text is "No variable named 'x'. Variables on the dataset ..."
+            m = re.match(r"No variable named (.+?)\. ", name)
+            what = f"variable {m.group(1) if m else repr(name)} missing"
         raise ScenarioError(f"results.nc cannot be plotted: {what}", file=f,
                             allowed=f"a results.nc written by seamanip for kind {kind!r}"
                             ) from None

@@ -24,7 +24,8 @@ Scalars: :data:`PositiveFloat`, :data:`NonNegativeFloat`, :data:`FiniteFloat`,
 :data:`DampingRatio` (>= 0), :data:`Probability` ([0, 1]), :data:`Fraction` (the same),
 :data:`TimeStep` (> 0), :data:`Duration` (> 0), :data:`NonNegativeDuration`,
 :data:`AngleDeg`, :data:`HeadingDeg` ([0, 360)), :data:`Seed` (0 .. 2**32-1),
-:data:`PositiveInt`, :data:`NonNegativeInt`.
+:data:`PositiveInt`, :data:`NonNegativeInt`, :data:`RelativeTolerance` ((0, 0.01]),
+:data:`AbsoluteTolerance` ((0, 1e-3], mixed-unit states).
 
 Arrays (TOML arrays; stored as tuples so configs stay hashable and immutable):
 :data:`Vector3`, :data:`NonZeroVector3`, :data:`UnitVector3` (normalised on input),
@@ -53,6 +54,7 @@ from pydantic import AfterValidator, Field
 from pydantic_core import PydanticCustomError
 
 __all__ = [
+    "AbsoluteTolerance",
     "AngleDeg",
     "DampingRatio",
     "Duration",
@@ -67,6 +69,7 @@ __all__ = [
     "PositiveFloat",
     "PositiveInt",
     "Probability",
+    "RelativeTolerance",
     "SPDMatrix3",
     "SPDMatrix6",
     "Seed",
@@ -191,6 +194,15 @@ PositiveInt = Annotated[int, Field(gt=0)]
 
 NonNegativeInt = Annotated[int, Field(ge=0)]
 """An integer >= 0."""
+
+RelativeTolerance = Annotated[float, Field(gt=0, le=1e-2, allow_inf_nan=False)]
+"""Relative tolerance of an adaptive integrator, in (0, 0.01]: a larger one lets each step's
+error be a percent or more of the solution, compounding over the run (``rtol = atol = 1``
+gave a 36 m error on a 0.1 m oscillator, silently)."""
+
+AbsoluteTolerance = Annotated[float, Field(gt=0, le=1e-3, allow_inf_nan=False)]
+"""Absolute tolerance of an adaptive integrator on a state of mixed units (m, rad, m/s,
+A...), in (0, 1e-3]: a millimetre or a milliradian per step at most."""
 
 
 # --- vectors -------------------------------------------------------------------------------

@@ -38,6 +38,7 @@ from pydantic import Discriminator, Tag, model_validator
 
 from seamanip.scenarios.base import RunContext, RunResult, ScenarioModel
 from seamanip.scenarios.schema import (
+    AbsoluteTolerance,
     AngleDeg,
     Duration,
     FiniteFloat,
@@ -46,6 +47,7 @@ from seamanip.scenarios.schema import (
     NonNegativeFloat,
     PositiveFloat,
     PositiveInt,
+    RelativeTolerance,
     Seed,
     TimeStep,
     param,
@@ -354,8 +356,8 @@ class Simulation(ScenarioModel):
     duration_s: Duration = param(30.0, unit="s", description="simulated time")
     method: Literal["adaptive", "multirate"] = param(
         "multirate", description="adaptive (DOP853) or multirate (fixed macro step)")
-    rtol: PositiveFloat = param(1e-8, unit="1", description="adaptive: relative tolerance")
-    atol: PositiveFloat = param(1e-9, unit="1", description="adaptive: absolute tolerance")
+    rtol: RelativeTolerance = param(1e-8, unit="1", description="adaptive: relative tolerance")
+    atol: AbsoluteTolerance = param(1e-9, unit="1", description="adaptive: absolute tolerance")
     step_s: TimeStep = param(0.01, unit="s", description="multirate: macro step")
     winch_subcycle: bool = param(False, description="multirate: winch in the tether sub-cycle")
 

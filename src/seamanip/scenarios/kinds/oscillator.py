@@ -36,6 +36,7 @@ from seamanip.scenarios.schema import (
     NonNegativeFloat,
     PositiveFloat,
     PositiveInt,
+    RelativeTolerance,
     Seed,
     TimeStep,
     check_step_within_duration,
@@ -157,6 +158,16 @@ class Forcing(ScenarioModel):
         return a, w, phi
 
 
+#: Real-axis stability radius of scipy's explicit adaptive methods (a step needs |lambda| h
+#: below it): where ``|R(-x)| = 1`` for the stability function ``R(z) = 1 + z b^T (I -
+#: z A)^-1 1`` of scipy's own tableaux (``RK45.A, .B``; ``DOP853.A, .B``): 3.31 and 6.39.
+_EXPLICIT_ADAPTIVE = {"rk45": 3.31, "dop853": 6.39}
+
+#: Steps an explicit method may need before a stiff system is refused (each costs 7-12
+#: evaluations of the python right-hand side: about 10 s; Radau takes few steps there).
+_MAX_EXPLICIT_STEPS = 1e5
+
+
 class Simulation(ScenarioModel):
     """Numerical integration."""
 
@@ -166,7 +177,8 @@ class Simulation(ScenarioModel):
     )
     step_s: TimeStep = param(1e-3, unit="s", description="rk4 step (adaptive methods: the "
                              "default output interval)")
-    rtol: PositiveFloat = param(1e-9, unit="1", description="adaptive methods: relative tol.")
+    rtol: RelativeTolerance = param(1e-9, unit="1",
+                                   description="adaptive methods: relative tol.")
     atol: PositiveFloat = param(1e-12, unit="m", description="adaptive methods: absolute tol.")
 
 
@@ -208,6 +220,29 @@ class Config(ScenarioModel):
                 raise scenario_error("output interval not a multiple of the rk4 step",
                                      f"a multiple of simulation.step_s = {it.step_s:g}",
                                      "outputs.dt_s", out)
+        # fastest eigenvalue of the homogeneous system
+        z = s.damping_ratio
+        lam = s.omega_n * (z + math.sqrt(z * z - 1.0) if z > 1.0 else 1.0)
+        x_scale = max(abs(self.initial.x0_m), abs(self.initial.v0_m_s) / s.omega_n,
+                      self.forcing.amplitude_N / s.stiffness_N_m if self.forcing.type != "none"
+                      else 0.0)
+        if it.method != "rk4" and x_scale > 0 and it.atol > 1e-3 * x_scale:
+            raise scenario_error(
+                f"absolute tolerance {it.atol:g} m is more than 0.1 % of the motion's scale "
+                f"({x_scale:.3g} m: initial displacement, velocity / omega_n, static "
+                "deflection under the forcing)",
+                f"atol <= {1e-3 * x_scale:.3g} m", "simulation.atol", it.atol)
+        if it.method in _EXPLICIT_ADAPTIVE:
+            # an explicit method's step is bounded by |lambda| h < its stability radius
+            # whatever the tolerance: count the steps before running them
+            n_est = it.duration_s * lam / _EXPLICIT_ADAPTIVE[it.method]
+            if n_est > _MAX_EXPLICIT_STEPS:
+                raise scenario_error(
+                    f"stiff for the explicit method {it.method!r}: at least {n_est:.3g} "
+                    f"steps (|lambda| = {lam:.4g} 1/s over {it.duration_s:g} s)",
+                    f"method = \"radau\" (implicit), or a system with |lambda| * duration_s "
+                    f"<= {_MAX_EXPLICIT_STEPS * _EXPLICIT_ADAPTIVE[it.method]:.3g}",
+                    "simulation.method", it.method)
         if it.method == "rk4":
             # fastest eigenvalue of the homogeneous system; RK4's real-axis stability limit is
             # |lambda| dt < 2.785, on the imaginary axis 2.828: require 2.5 (margin).

@@ -22,11 +22,13 @@ from pydantic import model_validator
 
 from seamanip.scenarios.base import RunContext, RunResult, ScenarioModel
 from seamanip.scenarios.schema import (
+    AbsoluteTolerance,
     Duration,
     FiniteFloat,
     NonNegativeFloat,
     PositiveFloat,
     PositiveInt,
+    RelativeTolerance,
     TimeStep,
     param,
     scenario_error,
@@ -123,8 +125,8 @@ class Simulation(ScenarioModel):
     method: Literal["adaptive", "multirate"] = param(
         "adaptive", description="adaptive (DOP853, error control) or multirate (fixed "
         "macro step, discrete controller, tether sub-cycled)")
-    rtol: PositiveFloat = param(1e-8, unit="1", description="adaptive: relative tolerance")
-    atol: PositiveFloat = param(1e-9, unit="1", description="adaptive: absolute tolerance")
+    rtol: RelativeTolerance = param(1e-8, unit="1", description="adaptive: relative tolerance")
+    atol: AbsoluteTolerance = param(1e-9, unit="1", description="adaptive: absolute tolerance")
     step_s: TimeStep = param(0.01, unit="s", description="multirate: macro step")
     winch_subcycle: bool = param(
         False, description="multirate: integrate the winch drum with the tether sub-steps "
@@ -283,7 +285,12 @@ def _dataset_from(system, res, out, description: str, q_ref) -> object:
                      ("T_C", "centripetal and Coriolis T_C"), ("T_G", "gravity T_G"),
                      ("T_BE", "PMP-motion coupling T_BE")):
         add(nm, out[nm], "N m", long, ("time", "joint"))
-    add("V_joint", out["voltage"], "V", "joint motor command voltages", ("time", "joint"))
+    add("V_joint", out["voltage"], "V", "joint motor command voltages (the servo's demand)",
+        ("time", "joint"))
+    V_sup = np.array([d.motor.V_supply for d in system.rmp.drives])
+    add("V_joint_applied", np.clip(out["voltage"], -V_sup, V_sup), "V",
+        "joint motor voltages applied (the demand clipped to the drives' bus voltage)",
+        ("time", "joint"))
     for nm, long in (("T_RMP", "wrench of the RMP on the PMP (its mounting point)"),
                      ("lock_wrench", "constraint wrench of the locked hull DOFs"),
                      ("T_T", "tether wrench on the PMP")):
@@ -303,6 +310,14 @@ def _dataset_from(system, res, out, description: str, q_ref) -> object:
         "title": "paper 000 ROV with camera platform", "frames":
         "paper 000: RCS X north, Y up, Z east; BCS X forward, Y up, Z starboard",
         "description": description, "tether": int(system.tether is not None)})
+
+
+def _saturated_fraction(ds) -> list | None:
+    """Per joint, the fraction of output samples whose voltage demand the drive clipped."""
+    if "V_joint_applied" not in ds:
+        return None
+    demand, applied = ds["V_joint"].values, ds["V_joint_applied"].values
+    return np.mean(np.abs(demand) > np.abs(applied), axis=0).tolist()
 
 
 def case_summary(ds) -> dict:
@@ -336,6 +351,7 @@ def case_summary(ds) -> dict:
         "max_abs_q1_tracking_error_rad": float(np.max(np.abs(q[:, 0]
                                                              - ds["q_cmd"].values[:, 0]))),
         "max_abs_q23_rad": float(np.max(np.abs(q[:, 1:]))),
+        "joint_voltage_saturated_fraction": _saturated_fraction(ds),
         "max_tether_tension_N": float(np.max(ds["tether_tension"].values)),
         "max_abs_T_RMP_force_N": float(np.max(np.abs(ds["T_RMP_F"].values))),
         "max_abs_T_RMP_moment_Nm": float(np.max(np.abs(ds["T_RMP_M"].values))),

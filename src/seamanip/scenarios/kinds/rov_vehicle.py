@@ -19,6 +19,7 @@ from seamanip.hydro.current import Current
 from seamanip.hydro.drag import HullDrag
 from seamanip.scenarios.base import RunContext, RunResult, ScenarioModel
 from seamanip.scenarios.schema import (
+    AbsoluteTolerance,
     Duration,
     FiniteFloat,
     HeadingDeg,
@@ -26,6 +27,7 @@ from seamanip.scenarios.schema import (
     NonNegativeFloat,
     NonZeroVector3,
     PositiveFloat,
+    RelativeTolerance,
     SymmetricPSDMatrix6,
     TimeStep,
     Vector3,
@@ -179,8 +181,8 @@ class Simulation(ScenarioModel):
         " or rk4 at step_s (needed by the autopilot)")
     step_s: TimeStep = param(0.0025, unit="s", description="rk4: fixed step (at most the "
                              "vehicle's stable step; the thruster motors bound it)")
-    rtol: PositiveFloat = param(1e-7, unit="1", description="relative tolerance")
-    atol: PositiveFloat = param(1e-9, unit="1", description="absolute tolerance")
+    rtol: RelativeTolerance = param(1e-7, unit="1", description="relative tolerance")
+    atol: AbsoluteTolerance = param(1e-9, unit="1", description="absolute tolerance")
     electrical: Literal["quasi_static", "dynamic"] = param(
         "quasi_static", description="armature current algebraic (L->0) or a state")
 

@@ -521,6 +521,8 @@ def _dataset(cfg: Config, b: dict, r) -> object:  # noqa: ANN001
     energy = np.concatenate([[0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(t))])
     # extremes over each output interval from the half-macro-step log
     lg = np.array(plant.tension_log) if plant.tension_log else np.zeros((0, 7))
+    if lg.size and n:  # a checkpoint's run ends before the log does: only its intervals
+        lg = lg[lg[:, 0] <= t[-1] + 1e-9]
     tmax, tmin, vmax, vmin, fmin, lmin = (top_load.copy(), top_load.copy(), veh_load.copy(),
                                           veh_load.copy(), first_seg.copy(), last_seg.copy())
     if lg.size:
