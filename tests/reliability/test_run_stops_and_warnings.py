@@ -25,7 +25,7 @@ from seamanip.scenarios.base import SimulationError
 from seamanip.scenarios.kinds import oscillator
 from seamanip.scenarios.kinds.ship_arm_aiming import sampled_servo_radius
 
-SHORT = 'kind = "oscillator"\n[integration]\nduration_s = 0.2\n'
+SHORT = 'kind = "oscillator"\n[simulation]\nduration_s = 0.2\n'
 
 
 def call(argv):
@@ -45,8 +45,8 @@ def test_blow_up_with_numpy_warnings_is_one_line(tmp_path, monkeypatch):
         _overflow()
         with np.errstate(invalid="warn"):
             np.array([np.inf]) - np.array([np.inf])  # RuntimeWarning: invalid value
-        raise SimulationError("state became non-finite at t = 0.1 s", "integration.dt_s",
-                              value=cfg.integration.dt_s, allowed="a smaller step")
+        raise SimulationError("state became non-finite at t = 0.1 s", "simulation.step_s",
+                              value=cfg.simulation.step_s, allowed="a smaller step")
 
     monkeypatch.setattr(oscillator, "run", run)
     f = tmp_path / "s.toml"
@@ -55,7 +55,7 @@ def test_blow_up_with_numpy_warnings_is_one_line(tmp_path, monkeypatch):
         warnings.simplefilter("default")  # as a user's interpreter shows them
         rc, so, se = call(["run", str(f), "--out", str(tmp_path / "o"), "--quiet"])
     assert rc == 2 and se.count("\n") == 1, se
-    assert "integration.dt_s" in se and "RuntimeWarning" not in se and "overflow" not in se, se
+    assert "simulation.step_s" in se and "RuntimeWarning" not in se and "overflow" not in se, se
 
 
 def test_completed_run_with_numpy_warnings_gets_one_note(tmp_path, monkeypatch):

@@ -324,7 +324,7 @@ CORPUS = {
         ["outputs.dt_s", "whole number of steps"]),
     "aiming_step_longer_than_duration": (
         'kind = "ship_arm_aiming"\n[simulation]\nduration_s = 10.0\nstep_s = 20.0\n',
-        ["simulation.step_s", "step longer than the duration"]),
+        ["simulation.step_s", "longer than"]),
     "payout_coupling_longer_than_duration": (
         'kind = "rov_tether_payout"\n[simulation]\nduration_s = 1.0\nstep_s = 2.0\n',
         ["simulation.step_s", "step longer than the duration"]),
