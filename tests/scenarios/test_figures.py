@@ -46,11 +46,12 @@ def datasets():
         "rov_camera": _short("rov_camera_pan_tether", {"simulation.duration_s": 0.3}),
         "rov_camera_stabilised": _short("rov_camera_stabilised", {
             "simulation.duration_s": 0.2}),
+        "oscillator": _short("oscillator", {"simulation.duration_s": 1.0}),
     }
 
 
 @pytest.mark.parametrize("kind", ["rov_vehicle", "rov_tether_payout", "rov_camera",
-                                  "rov_camera_stabilised"])
+                                  "rov_camera_stabilised", "oscillator"])
 def test_kind_figures_are_titled_labelled_and_inside(datasets, kind, check_figure):
     import matplotlib.pyplot as plt
 

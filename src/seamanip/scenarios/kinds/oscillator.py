@@ -456,8 +456,10 @@ def plot(dataset) -> dict:
     ax1.plot(t, dataset["x"].values, label="numerical")
     ax1.plot(t, dataset["x_exact"].values, "--", label="exact")
     ax1.set_ylabel("displacement [m]")
-    ax1.legend()
+    ax1.set_title("displacement: numerical and exact")
+    ax1.legend(loc="upper right")
     ax2.plot(t, dataset["x_error"].values)
     ax2.set_ylabel("error [m]")
+    ax2.set_title("numerical minus exact")
     ax2.set_xlabel("time [s]")
     return {"displacement": fig}
