@@ -85,8 +85,8 @@ def rov_case(name: str, file: str, repeats: int, ref_span: float) -> None:
     sc = scenario(ROOT / "scenarios" / file)
     rtf, sim, _ = loop_rtf(sc, repeats)
     system, commands, x0 = rov_camera.build(sc.config)
-    H = sc.config.simulation.macro_step_s
-    kw = dict(dt_out=sc.config.simulation.output_dt_s, method="fixed", step=H,
+    H = sc.config.simulation.step_s
+    kw = dict(dt_out=sc.config.outputs.dt_s, method="fixed", step=H,
               record_outputs=False)
     runs = {}
     for impl in ("fast", "reference"):

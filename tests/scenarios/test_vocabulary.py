@@ -103,7 +103,8 @@ def _table_with(kind: str, old: str) -> dict:
              "rov_camera_stabilised": "rov_camera_stabilised.toml",
              "ship_arm_aiming": "ship_arm_aiming.toml",
              "ship_arm_depths": "ship_arm_depths.toml",
-             "assembly": "assembly_paper000_case2.toml"}
+             "assembly": "assembly_paper000_case2.toml",
+             "rov_camera": "rov_camera_pan.toml"}
     t = tomllib.loads((SCEN / files[kind]).read_text())
     cur = t
     parts = old.split(".")
@@ -145,8 +146,9 @@ def test_no_shipped_scenario_uses_an_old_key():
         assert find_renamed(sc.table, renames) is None, p.name
 
 
-def test_rov_camera_old_keys_read_as_the_new_ones():
-    # scenarios/rov_camera_pan*.toml still use them (RENAMED_ACCEPTED) until they change
+def test_rov_camera_old_spellings_translate_to_the_new_ones():
+    """The renames of the rov_camera kind are what its old files meant (old case-2 file,
+    translated, validates to the same config as the new one)."""
     from seamanip.scenarios.kinds import rov_camera
 
     old = {"kind": "rov_camera", "vehicle": {"rho_kg_m3": 1000.0},
@@ -157,8 +159,10 @@ def test_rov_camera_old_keys_read_as_the_new_ones():
            "initial": {"rpy_deg": [0.0, 0.0, 30.0]},
            "simulation": {"method": "multirate", "step_s": 0.005, "duration_s": 1.0},
            "outputs": {"dt_s": 0.05}}
-    assert translate_renamed(old, rov_camera.RENAMED_ACCEPTED) == new
-    assert validate_table(old)[1] == validate_table(new)[1]
+    assert translate_renamed(old, rov_camera.RENAMED) == new
+    with pytest.raises(ScenarioError, match="renamed to"):
+        validate_table(old)
+    validate_table(new)
 
 
 def test_outputs_section_chooses_figures_and_csv(tmp_path):

@@ -38,11 +38,9 @@ from seamanip.sim.results import time_series_dataset
 
 _DOF = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
-#: Keys of earlier versions, still read (translated to the new keys) while
-#: scenarios/rov_camera_pan.toml and rov_camera_pan_tether.toml use them; once those files
-#: use the new keys, this table becomes ``RENAMED`` (an error naming the new key), as in
-#: every other kind (:mod:`seamanip.scenarios.vocabulary`).
-RENAMED_ACCEPTED = {
+#: Keys of earlier versions: an error naming the new key
+#: (:mod:`seamanip.scenarios.vocabulary`).
+RENAMED = {
     "vehicle.rho_kg_m3": Renamed("environment.rho_kg_m3"),
     "initial.heading_deg": Renamed("initial.rpy_deg", "[0.0, 0.0, heading_deg]",
                                    lambda h: [0.0, 0.0, h]),
