@@ -13,7 +13,6 @@ from __future__ import annotations
 import contextlib
 import io
 import json
-import os
 import signal
 import warnings
 
@@ -84,7 +83,11 @@ def test_ctrl_c_while_writing_keeps_the_complete_results(tmp_path, monkeypatch):
     real_write = run_mod.write_directory
 
     def write_directory(*a, **k):
-        os.kill(os.getpid(), signal.SIGINT)  # the user's Ctrl-C arrives now
+        # the user's Ctrl-C arrives now: the run's SIGINT handler is called as the signal
+        # would call it (no real signal: the test process may share its group with others)
+        handler = signal.getsignal(signal.SIGINT)
+        assert callable(handler) and handler is not signal.default_int_handler
+        handler(signal.SIGINT, None)
         return real_write(*a, **k)
 
     monkeypatch.setattr(run_mod, "write_directory", write_directory)
