@@ -685,70 +685,52 @@ def _fixed(system: Any, x: Array, t0: float, t_end: float, H: float, dt_out: flo
     if n_steps < per_out:
         raise ValueError(f"simulate: t_end - t0 = {t_end - t0!r} s holds no output step of "
                          f"{dt_out!r} s")
-    advance = getattr(system, "advance", None)
-    norm = _normaliser(system)
-    rhs = system.rhs
     report = per_out * max(1, (n_steps // per_out) // 50)
-    held = ctl.held
-    has_sensors = bool(ctl.bank.sensors)
-    if getattr(system, "advance_span", None) is not None:
-        _fixed_spans(system, x, t0, t_end, H, per_out, every, n_steps, report, ctl, rec,
-                     counters, info, prog, make_run)
-        return
-    for k in range(n_steps + 1):
-        t = t0 + k * H
-        due = [i for i, e in enumerate(every) if k % e == 0]
-        is_out = k % per_out == 0
-        if due or (has_sensors and is_out):
-            if has_sensors:
-                ctl.record(t, system.outputs(t, x, held))
-            if due:
-                ctl.tick(t, due)
-        if is_out:
-            rec.sample(t, x, held, ctl, make_run)
-        if k == n_steps:
-            break
-        if k and k % report == 0:
-            prog((t - t0) / (t_end - t0), f"t = {t:.1f} s")
-        if rec.poll():
-            return
+    span = getattr(system, "advance_span", None)
+    if span is not None:  # compiled stretches: up to ~1 s simulated per call
+        cap = per_out * max(1, int(round(1.0 / (H * per_out))))
+    else:
+        span, cap = _one_step(system), 1
+    _fixed_spans(system, span, cap, x, t0, t_end, H, per_out, every, n_steps, report, ctl,
+                 rec, counters, info, prog, make_run)
+
+
+def _one_step(system: Any) -> Callable[..., Array]:
+    """The ``advance_span`` of a system without one: a single macro step per call.
+
+    Through the system's ``advance``, or one classical RK4 step of its ``rhs``.
+    """
+    advance = getattr(system, "advance", None)
+    rhs = system.rhs
+
+    def span(t: float, x: Array, held: Mapping[str, Array], H: float, m: int,
+             po: int) -> Array:
         if advance is not None:
-            x = advance(t, x, held, H)
-            n = getattr(system, "last_advance_info", None)
-            if n:
-                for key, v in n.items():
-                    info[key] = info.get(key, 0) + v
-            counters["n_rhs"] += 4
-        else:
-            k1 = rhs(t, x, held)
-            k2 = rhs(t + 0.5 * H, x + 0.5 * H * k1, held)
-            k3 = rhs(t + 0.5 * H, x + 0.5 * H * k2, held)
-            k4 = rhs(t + H, x + H * k3, held)
-            x = x + (H / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-            counters["n_rhs"] += 4
-        x = norm(x)
-        counters["n_steps"] += 1
-        ctl.account(H)
+            return advance(t, x, held, H)[None, :]
+        k1 = rhs(t, x, held)
+        k2 = rhs(t + 0.5 * H, x + 0.5 * H * k1, held)
+        k3 = rhs(t + 0.5 * H, x + 0.5 * H * k2, held)
+        k4 = rhs(t + H, x + H * k3, held)
+        return (x + (H / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4))[None, :]
+
+    return span
 
 
-def _fixed_spans(system: Any, x: Array, t0: float, t_end: float, H: float, per_out: int,
-                 every: list[int], n_steps: int, report: int, ctl: _Controllers,
-                 rec: _Recorder, counters: dict, info: dict, prog: Callable,
-                 make_run: Callable) -> None:
-    """The fixed mode through ``advance_span``: stretches of macro steps per call.
+def _fixed_spans(system: Any, span: Callable[..., Array], cap: int, x: Array, t0: float,
+                 t_end: float, H: float, per_out: int, every: list[int], n_steps: int,
+                 report: int, ctl: _Controllers, rec: _Recorder, counters: dict,
+                 info: dict, prog: Callable, make_run: Callable) -> None:
+    """The fixed mode: stretches of at most ``cap`` macro steps per ``span`` call.
 
-    The same steps, ticks and samples as the step-by-step loop of :func:`_fixed`: a
-    stretch ends at the next controller tick, the next progress report, the end, or
-    after about one simulated second (so stop requests and checkpoints are polled
-    often); with controllers or sensors also at the next output sample, else the
-    stretch returns its output samples itself.
+    A stretch ends at the next controller tick, the next progress report, the end, or
+    after ``cap`` steps (so stop requests and checkpoints are polled often); with
+    controllers or sensors also at the next output sample, else a stretch of whole output
+    intervals returns its output samples itself.
     """
     norm = _normaliser(system)
     held = ctl.held
     has_sensors = bool(ctl.bank.sensors)
     quiet = not every and not has_sensors  # nothing happens between output samples
-    cap = per_out * max(1, int(round(1.0 / (H * per_out))))
-    span = system.advance_span
     k = 0
     while True:
         t = t0 + k * H
@@ -772,7 +754,7 @@ def _fixed_spans(system: Any, x: Array, t0: float, t_end: float, H: float, per_o
         if not quiet:
             stops.append((k // per_out + 1) * per_out)
         m = min(stops) - k
-        po = per_out if quiet else m
+        po = per_out if quiet and m % per_out == 0 else m
         X = span(t, x, held, H, m, po)
         got = getattr(system, "last_advance_info", None)
         if got:
@@ -785,7 +767,7 @@ def _fixed_spans(system: Any, x: Array, t0: float, t_end: float, H: float, per_o
             rec.sample(t + (i + 1) * po * H, norm(X[i]), held, ctl, make_run)
         x = norm(X[-1])
         k += m
-        if not np.all(np.isfinite(x)) and k % per_out:
+        if rec.check_finite and k % per_out and not np.all(np.isfinite(x)):
             rec.sample(t0 + k * H, x, held, ctl, make_run)  # a blow-up between samples
 
 
