@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-__all__ = ["limiting_hs", "markdown_table", "polar_figure", "main"]
+__all__ = ["limiting_hs", "markdown_table", "case_table", "polar_figure", "main"]
 
 _CHECKS = (("check_tension_below_swl", "tension >= SWL"), ("check_no_slack", "slack"),
            ("check_excursion_within_limit", "excursion"),
@@ -99,8 +99,9 @@ def markdown_table(ds: xr.Dataset) -> str:
 
 
 def case_table(ds: xr.Dataset, keys: tuple[str, ...] = (
-        "tension_tip_max_N", "tension_vehicle_max_N", "slack_events", "excursion_max_m",
-        "camera_error_max_deg", "operable")) -> str:
+        "tension_tip_max_N", "tension_vehicle_max_N", "slack_events", "snap_load_max_N",
+        "vehicle_slack_events", "excursion_held_max_m", "excursion_across_max_m",
+        "camera_error_max_deg", "winch_line_speed_max_m_s", "operable")) -> str:
     """Every case's headline values as a markdown table.
 
     Parameters
@@ -125,7 +126,7 @@ def case_table(ds: xr.Dataset, keys: tuple[str, ...] = (
                 for k in keys:
                     v = float(sel[k].values)
                     vals.append("-" if not np.isfinite(v) else
-                                (f"{v:.0f}" if k in ("slack_events", "operable") else f"{v:.3g}"))
+                                (f"{v:.0f}" if k.endswith(("events", "operable")) else f"{v:.3g}"))
                 lines.append(f"| {mode} | {float(hd):g} | {float(hs):g} | " + " | ".join(vals)
                              + " |")
     return "\n".join(lines)
