@@ -28,6 +28,7 @@ A registered kind missing from :data:`RUNS` fails :func:`test_every_kind_is_cove
 
 from __future__ import annotations
 
+import json
 import os
 import random
 import shutil
@@ -62,7 +63,7 @@ RUNS = {
     "oscillator": 'kind = "oscillator"\n[forcing]\ntype = "random"\nseed = 3\n'
                   "[simulation]\nduration_s = 20.0\n",
     "rov_vehicle": _variant("rov_straight_run", ("duration_s = 60.0", "duration_s = 30.0")),
-    "rov_camera": _variant("rov_camera_pan", ("duration_s = 30.0", "duration_s = 2.0")),
+    "rov_camera": _variant("rov_camera_pan", ("duration_s = 30.0", "duration_s = 8.0")),
     "assembly": _variant("assembly_bluerov2_arm", ("duration_s = 20.0", "duration_s = 1.0")),
     "rov_camera_stabilised": _variant("rov_camera_stabilised",
                                       ("duration_s = 60.0", "duration_s = 1.5")),
@@ -172,7 +173,7 @@ def _interrupt(f: Path, out: Path, wall: float, sig: int, rng: random.Random, wh
     exit."""
     partial = out.parent / f"{out.name}.partial" / "results.nc"
     span = wall  # how long a run goes on after its first checkpoint (first guess)
-    for _attempt in range(4):
+    for _attempt in range(6):
         p = _start(f, out, interval_s)
         t_sig = t_saved = None
         try:
@@ -197,7 +198,10 @@ def _interrupt(f: Path, out: Path, wall: float, sig: int, rng: random.Random, wh
             # SIGINT while the interpreter exits after the run (results written, complete):
             # Python ends an unhandled KeyboardInterrupt at exit with the signal itself
             p.returncode == -signal.SIGINT and so.strip().endswith(str(out))
-            and (out / "results.nc").exists() and not partial.parent.exists())
+            and (out / "results.nc").exists() and not partial.parent.exists()) or (
+            # Ctrl-C after the last step (while the results were written): complete
+            p.returncode == 130 and (out / "summary.json").exists()
+            and json.loads((out / "summary.json").read_text())["complete"])
         if t_sig is not None and not finished:
             return p, so, se, (t_saved or t_end) - t_sig, t_end - t_sig
         assert finished, (p.returncode, se, why)  # finished before the signal: try earlier,
@@ -238,7 +242,8 @@ def test_ctrl_c_at_a_random_moment_keeps_an_exact_prefix(tmp_path, kind):
         part = ds.load()
     n = _assert_prefix(kind, part, ref, why)
     bound = CTRL_C_SAVE_S.get(kind, CTRL_C_SAVE_DEFAULT_S)
-    assert saved < bound, f"{kind}: {saved:.1f} s from Ctrl-C to the save {why}"
+    if part.attrs["complete"] == 0:  # (else the signal came after the last step)
+        assert saved < bound, f"{kind}: {saved:.1f} s from Ctrl-C to the save {why}"
     dim = PREFIX_DIM.get(kind, "time")
     print(f"{kind}: Ctrl-C kept {n}/{ref.sizes[dim]} {dim} entries, saved {saved:.2f} s and "
           f"exit {latency:.2f} s after the signal {why}")
