@@ -83,3 +83,20 @@ def test_operability_table_from_a_combined_sweep():
     assert lim["active"][0.0] == (3.0, "") and lim["active"][90.0][0] == 3.0
     assert "| fixed |" in markdown_table(ds)
     assert polar_figure(ds) is not None
+
+
+def test_lowering_pays_out_and_the_station_point_follows():
+    cfg = ship_rov.Config.model_validate({
+        "sea": {"hs_m": 1.0, "n_components": 10}, "camera": {"enabled": False},
+        "winch": {"mode": "fixed"}, "phase": {"type": "lowering", "payout_speed_m_s": 0.5},
+        "simulation": {"duration_s": 2.0, "settle_s": 0.5}})
+    b = ship_rov.build(cfg)
+    from seamanip.sim.loop import simulate
+
+    r = simulate(b["plant"], b["x0"], 2.0, dt_out=0.1, method="fixed", step=0.01,
+                 controllers=b["controllers"], sensors=b["sensors"], record_outputs=False)
+    L = b["plant"].model.layout
+    length = r.x[:, L.winch][:, 1]
+    assert length[0] == pytest.approx(20.0) and length[-1] > 20.5  # paid out ~0.5 m/s
+    st = b["station_at"](np.array([0.0, 2.0]))
+    assert st[1, 2] > st[0, 2]  # the depth set-point follows the payout down
