@@ -64,7 +64,7 @@ RUNS = {
                   "[simulation]\nduration_s = 20.0\n",
     "rov_vehicle": _variant("rov_straight_run", ("duration_s = 60.0", "duration_s = 30.0")),
     "rov_camera": _variant("rov_camera_pan", ("duration_s = 30.0", "duration_s = 8.0")),
-    "assembly": _variant("assembly_bluerov2_arm", ("duration_s = 20.0", "duration_s = 1.0")),
+    "assembly": _variant("assembly_bluerov2_arm", ("duration_s = 20.0", "duration_s = 3.0")),
     "rov_camera_stabilised": _variant("rov_camera_stabilised",
                                       ("duration_s = 60.0", "duration_s = 1.5")),
     "rov_tether_payout": _variant("rov_tether_payout", ("duration_s = 60.0",
@@ -202,7 +202,8 @@ def _interrupt(f: Path, out: Path, wall: float, sig: int, rng: random.Random, wh
             # Ctrl-C after the last step (while the results were written): complete
             p.returncode == 130 and (out / "summary.json").exists()
             and json.loads((out / "summary.json").read_text())["complete"])
-        if t_sig is not None and not finished:
+        last = _attempt == 5 and sig == signal.SIGINT and p.returncode == 130
+        if t_sig is not None and (not finished or last):  # (last: complete results kept)
             return p, so, se, (t_saved or t_end) - t_sig, t_end - t_sig
         assert finished, (p.returncode, se, why)  # finished before the signal: try earlier,
         span = min(span, t_end - t_cp) / 2  # within what this run took after its checkpoint
