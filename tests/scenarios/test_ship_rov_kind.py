@@ -24,6 +24,7 @@ def _write(tmp_path, text):
     ("[umbilical]\nlength_m = 70.0\n", "umbilical.length_m"),
     ("[winch.passive]\nstroke_m = 0.0\n", "winch.passive.stroke_m"),
     ("[phase]\ntype = 'lowering'\ninitial_length_m = 10.0\n", "phase.initial_length_m"),
+    ("[ship]\nlead_in_s = 20.0\n", "ship.lead_in_s"),  # shorter than the 30 s sea ramp
 ])
 def test_bad_input_is_one_line_naming_the_field(tmp_path, text, field):
     with pytest.raises(ScenarioError) as e:

@@ -86,7 +86,9 @@ class Ship(ScenarioModel):
 
     held: bool = param(False, description="hold the ship still (the tip at rest)")
     dt_s: TimeStep = param(0.05, unit="s", description="Cummins step")
-    lead_in_s: PositiveFloat = param(100.0, unit="s", description="ship time discarded "
+    # FiniteFloat, not PositiveFloat: pydantic keeps one bound of a kind, and the type's
+    # Gt(0) would override the field's gt=30
+    lead_in_s: FiniteFloat = param(100.0, unit="s", description="ship time discarded "
                                      "before the chain starts (> the 30 s ramp)", gt=30.0)
     roll_damping_ratio: NonNegativeFloat = param(0.05, unit="1",
                                                  description="added linear roll damping")
