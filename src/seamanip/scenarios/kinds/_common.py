@@ -72,6 +72,12 @@ def run_loop(system: Any, x0: Any, t_end: float, ctx: Any, to_dataset: Any, *,
                        on_checkpoint=checkpoint,
                        checkpoint_every_s=getattr(ctx, "checkpoint_interval_s", 2.0),
                        **options)
+        # the whole run as the last checkpoint, before the kind derives its outputs and
+        # draws figures (a kill in those seconds then keeps the computed run; a fast run
+        # may have had no checkpoint since its first sample)
+        final = getattr(ctx.checkpoint, "write", None)
+        if final is not None and run.t.size:
+            final(to_dataset(run))
         runs = getattr(ctx, "loop_runs", None)
         if runs is not None and run.t.size:
             runs.append({"simulated_s": float(run.t[-1] - run.t[0]), "wall_s": run.wall_s,
