@@ -507,9 +507,7 @@ class RovPlant(StepBound):
         QR = np.zeros((m, 3, n))
         if not self.has_reference:
             return QR
-        idx = np.arange(m)
-        T = t + (idx // 2) * H
-        T = np.where(idx % 2 == 1, T + H / 2, T)
+        T = self._ck.half_step_times(t, n_steps, H)
         if self._q_ref_vectorised:
             for r, v in enumerate(self.q_ref(T[:, None])):
                 QR[:, r] = v

@@ -273,9 +273,7 @@ def pack_commands(commands: Any, n_steps: int, H: float, n_joints: int, n_thr: i
     """
     m = 2 * n_steps + 1
     u_pmp, q_ref = commands.u_pmp, commands.q_ref
-    idx = np.arange(m)
-    T = t0 + (idx // 2) * H
-    T = np.where(idx % 2 == 1, T + H / 2, T)
+    T = half_step_times(t0, n_steps, H)
     vec = _vectorised(u_pmp, q_ref, T, n_joints, n_thr)
     if vec is not None:
         return vec
@@ -289,6 +287,30 @@ def pack_commands(commands: Any, n_steps: int, H: float, n_joints: int, n_thr: i
         QR[j, 1] = qd
         QR[j, 2] = qdd
     return U, QR
+
+
+def half_step_times(t0: float, n_steps: int, H: float) -> Array:
+    """The times ``t0 + j H / 2``, ``j = 0 .. 2 n_steps``, at which the loop reads commands.
+
+    Formed as ``t0 + i H`` and ``t0 + i H + H / 2`` (as a step-by-step loop forms them), so
+    that commands sampled here equal the step-by-step samples bit for bit.
+
+    Parameters
+    ----------
+    t0 : float
+        Time of the first step [s].
+    n_steps : int
+        Macro steps.
+    H : float
+        Macro step [s].
+
+    Returns
+    -------
+    ndarray (2 n_steps + 1,)
+    """
+    idx = np.arange(2 * n_steps + 1)
+    T = t0 + (idx // 2) * H
+    return np.where(idx % 2 == 1, T + H / 2, T)
 
 
 def _vectorised(u_pmp: Any, q_ref: Any, T: Array, n: int, k: int
