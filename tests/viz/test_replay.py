@@ -98,13 +98,24 @@ def test_sea_in_the_page_equals_the_wave_model(browser, std_run, std_page):
 
 
 def test_play_advances_time(browser, std_page):
+    """Playing advances the replay's clock at the wall clock's pace, never faster.
+
+    A loaded machine renders few frames a second in software WebGL, so the test waits for
+    the clock to move (up to 60 s) instead of sampling it after a fixed sleep.
+    """
     import time
 
     t = browser.execute_script("const R = window.seamanipReplay; R.pause(); R.setTime(0); "
                                "R.play(); return R.time();")
-    time.sleep(1.0)
+    w0 = time.monotonic()
+    t1 = t
+    while t1 <= t + 0.05 and time.monotonic() - w0 < 60.0:
+        time.sleep(0.2)
+        t1 = browser.execute_script("return window.seamanipReplay.time();")
     t1 = browser.execute_script("const R = window.seamanipReplay; R.pause(); return R.time();")
-    assert t1 > t + 0.05
+    wall = time.monotonic() - w0
+    assert t1 > t + 0.05, f"replay clock moved {t1 - t:.4f} s in {wall:.1f} s of wall time"
+    assert t1 - t <= wall + 0.05  # speed 1: simulated time no faster than the wall clock
     label = browser.execute_script("return document.getElementById('tnow').textContent")
     assert float(label) == pytest.approx(t1, abs=0.01)
 
