@@ -328,6 +328,15 @@ CORPUS = {
     "payout_coupling_longer_than_duration": (
         'kind = "rov_tether_payout"\n[simulation]\nduration_s = 1.0\nstep_s = 2.0\n',
         ["simulation.step_s", "step longer than the duration"]),
+    # item 2: a coupling step above the stable step of the blocks it advances, refused by
+    # check (before the tether's static solve), naming the bound
+    "payout_coupling_above_stable_step": (
+        'kind = "rov_tether_payout"\n[simulation]\nduration_s = 1.0\nstep_s = 0.05\n',
+        ["simulation.step_s", "winch drum", "got 0.05", "step_s <= 0.01245 s"]),
+    "payout_coupling_above_motor_step": (
+        'kind = "rov_tether_payout"\n[winch]\ndrum_inertia_kg_m2 = 50.0\n'
+        '[simulation]\nduration_s = 1.0\nstep_s = 0.03\n',
+        ["simulation.step_s", "thruster motors", "step_s <= 0.0181 s"]),
     "inertia_100_1_1_assembly_link": (
         _SCEN("assembly_bluerov2_arm").replace("inertia_kg_m2 = [2e-4, 9.5e-3, 9.5e-3]",
                                                "inertia_kg_m2 = [100.0, 1.0, 1.0]"),

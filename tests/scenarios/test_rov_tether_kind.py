@@ -129,3 +129,91 @@ def test_multirate_payout_agrees_with_single_rate():
     np.testing.assert_allclose(ds["free_length"].values, ref["free_length"].values,
                                atol=1e-3)  # m
     assert ds["free_length"].values[-1] > ds["free_length"].values[0] + 0.5
+
+
+def _rk4(f, x, h):
+    k1 = f(x)
+    k2 = f(x + 0.5 * h * k1)
+    k3 = f(x + 0.5 * h * k2)
+    return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + f(x + h * k3))
+
+
+def test_coupling_step_bound_is_where_rk4_goes_unstable():
+    """The bound that check refuses above is real: RK4 steps of the drum alone (tension
+    held at the static 53 N) 3 % below it let a speed disturbance decay, 3 % above it grow
+    to the drive's saturation; with a 25x heavier drum the thruster motors bind (18.1 ms),
+    and 3 % above it the motor speeds leave a fine-step reference by > 100x more than 3 %
+    below it."""
+    from seamanip.actuators.winch import WinchCommand, winch_rhs
+    from seamanip.vehicles import rov as rv
+
+    cfg = load_scenario(SCEN).config
+    bound, what, lam = k.coupling_step_bound(cfg)
+    assert what == "winch drum" and 0.010 < bound < 0.015, (bound, what)
+    assert bound * lam == pytest.approx(2.785)
+    _, _, winch = k.build(cfg)
+    target = cfg.tether.length_m + cfg.winch.payout_m
+    late = {}
+    for fac in (0.97, 1.03):
+        x = np.array([1e-4, target, 0.0])
+        om = []
+        for _ in range(400):
+            x = _rk4(lambda xw: winch_rhs(winch, xw, WinchCommand("length", target), 53.0),
+                     x, fac * bound)
+            om.append(abs(x[0]))
+        late[fac] = max(om[-20:])
+    assert late[1.03] > 100 * late[0.97], late
+
+    heavy = cfg.model_copy(update={"winch": cfg.winch.model_copy(
+        update={"drum_inertia_kg_m2": 50.0})})
+    bound, what, lam = k.coupling_step_bound(heavy)
+    assert what == "thruster motors" and 0.017 < bound < 0.019, (bound, what)
+    vm, _, _ = k.build(heavy)
+    x0 = rv.initial_state(vm, position=heavy.initial.position_ned_m)
+    body = k._body(vm, np.array(heavy.control.u), x0)
+
+    def g(x):
+        return body.rhs(0.0, x, np.zeros(3))
+
+    T = 2.0
+    ref = x0.copy()
+    for _ in range(500):  # 4 ms steps
+        ref = _rk4(g, ref, T / 500)
+    err = {}
+    for fac in (0.97, 1.03):
+        n = int(round(T / (fac * bound)))
+        x = x0.copy()
+        for _ in range(n):
+            x = _rk4(g, x, T / n)
+        err[fac] = float(np.max(np.abs(x[13:] - ref[13:])))
+    assert err[1.03] > 100 * err[0.97], err
+
+
+def test_check_and_run_refuse_a_coupling_step_above_the_bound(tmp_path, capsys):
+    """`check` refuses it before anything is computed, with the same line as `run`
+    (which checks again: a Config built by model_copy skipped the validator)."""
+    from pydantic import ValidationError
+
+    from seamanip.cli import main
+    from seamanip.scenarios.base import SimulationError
+
+    cfg = load_scenario(SCEN).config
+    with pytest.raises(ValidationError) as err:
+        k.Config.model_validate({"simulation": {"step_s": 0.05}})
+    ctx = err.value.errors()[0]["ctx"]
+    assert ctx["field"] == "simulation.step_s" and ctx["value"] == 0.05
+    assert ctx["allowed"] == "step_s <= 0.01245 s"
+    bad = cfg.model_copy(update={"simulation": cfg.simulation.model_copy(
+        update={"step_s": 0.05})})
+    with pytest.raises(SimulationError) as e:
+        k.run(bad, RunContext())
+    assert e.value.message == ctx["message"] and e.value.allowed == ctx["allowed"]
+    f = tmp_path / "payout.toml"
+    f.write_text(SCEN.read_text().replace("step_s = 0.01 ", "step_s = 0.05 "))
+    assert main(["check", str(f)]) == 2
+    se = capsys.readouterr().err
+    assert se.count("\n") == 1 and str(f) in se and "simulation.step_s" in se, se
+    assert "got 0.05" in se and "step_s <= 0.01245 s" in se and "winch drum" in se, se
+    # the boundary: the bound itself passes
+    b = k.coupling_step_bound(cfg)[0]
+    k.Config.model_validate({"simulation": {"step_s": b}})

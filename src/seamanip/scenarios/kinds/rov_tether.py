@@ -17,6 +17,11 @@ each coupling step by the compiled RK4 loop at its automatic step
 point, and returns its average end force (the multirate scheme of
 :mod:`seamanip.tether.payout`, second order in the coupling step); ``step_s = 0``
 integrates all three together at the tether's step (single rate).
+
+A coupling step above RK4's stable step of the vehicle (its thruster motors, -154 1/s) or
+of the winch drum's loop (-224 1/s with the defaults) is refused by the Config's validator,
+so by ``seamanip check`` as by ``run``, naming the bound (:func:`coupling_step_bound`,
+computed from the blocks' own equations without the tether's static solve).
 """
 
 from __future__ import annotations
@@ -119,9 +124,10 @@ class Simulation(ScenarioModel):
     duration_s: Duration = param(60.0, unit="s", description="simulated time")
     step_s: NonNegativeFloat = param(
         0.01, unit="s", description="multirate coupling step of vehicle and winch drum "
-        "(the tether is sub-stepped inside it at its stable step; RK4 on the vehicle's "
-        "thruster-motor mode, -154 1/s, needs < 18 ms); 0: single rate, all at the "
-        "tether's step")
+        "(the tether is sub-stepped inside it at its stable step; RK4 on the drum's loop, "
+        "-224 1/s, needs < 12.4 ms, on the vehicle's thruster-motor mode, -154 1/s, "
+        "< 18 ms; a larger step is refused, naming the bound); 0: single rate, all at "
+        "the tether's step")
 
 
 class Vehicle(ScenarioModel):
@@ -179,6 +185,12 @@ class Config(ScenarioModel):
             raise scenario_error("vehicle out of reach of the tether",
                                  "distance to the winch < length_m",
                                  "initial.position_ned_m", list(self.initial.position_ned_m))
+        # (a step longer than the run is refused as such by the layer's check_steps)
+        s = self.simulation
+        problem = coupling_step_problem(self) if s.step_s <= s.duration_s else None
+        if problem is not None:
+            raise scenario_error(problem[0], problem[1], "simulation.step_s",
+                                 self.simulation.step_s)
         return self
 
 
@@ -212,6 +224,77 @@ def build(cfg: Config) -> tuple[rv.RovModel, TetherModel, Winch]:
     winch = Winch(gear_ratio=w.gear_ratio, drum_radius=w.drum_radius_m,
                   drum_inertia=w.drum_inertia_kg_m2, omega_max=w.max_drum_speed_rad_s)
     return vm, tm, winch
+
+
+def coupling_step_bound(cfg: Config) -> tuple[float, str, float]:
+    """RK4's stable coupling step of the vehicle and the winch drum, and its mode.
+
+    ``simulation.step_s`` advances the vehicle (hull and thruster motors) and the drum by
+    RK4 (the tether sub-cycles at its own stable step, :func:`~seamanip.tether.payout.
+    payout_dt`, so it sets no bound on the coupling step). The bound is
+    :func:`~seamanip.sim.stability.rk4_step_bound` of each at the start: the vehicle at its
+    initial state with the thrusters' commands, the drum holding its target length with
+    its loops unsaturated.
+
+    No static tether solve is needed (``seamanip check`` computes this in about 20 ms):
+    the tether's tension enters the drum's equation only as an added torque ``R F_1``
+    and the vehicle's only as an applied force, both held over a coupling step, so
+    neither changes the Jacobian (measured on the shipped scenario: the drum's bound is
+    0.012448 s for tensions 0, 53 and 1000 N, equal to 12 digits; the vehicle's 0.018105
+    s with and without the static end force).
+
+    Parameters
+    ----------
+    cfg : Config
+        The scenario.
+
+    Returns
+    -------
+    bound : float
+        Largest stable ``simulation.step_s`` [s] (``inf`` if no mode limits it).
+    what : str
+        The mode that sets it.
+    lam : float
+        Its ``|lambda|`` [1/s].
+    """
+    from seamanip.actuators.winch import winch_rhs
+    from seamanip.sim.stability import rk4_step_bound
+
+    vm, _, winch = build(cfg)
+    target = cfg.tether.length_m + cfg.winch.payout_m
+    cmd = WinchCommand("length", target)
+    drum = rk4_step_bound(lambda xw: winch_rhs(winch, xw, cmd, 0.0),
+                          np.array([0.0, target, 0.0]), (0, 2), lambda i: "winch drum")
+    x0 = rv.initial_state(vm, position=cfg.initial.position_ned_m,
+                          rpy=np.deg2rad(cfg.initial.rpy_deg))
+    body = _body(vm, np.array(cfg.control.u, dtype=float), x0)
+    motors = rv.state_layout(vm)["omega_motor"].start
+    vehicle = rk4_step_bound(lambda x: body.rhs(0.0, x, np.zeros(3)), x0, range(x0.size),
+                             lambda i: "thruster motors" if i >= motors else "vehicle hull")
+    return min(drum, vehicle, key=lambda b: b[0])
+
+
+def coupling_step_problem(cfg: Config) -> tuple[str, str] | None:
+    """Why ``simulation.step_s`` is above :func:`coupling_step_bound`, or None.
+
+    Parameters
+    ----------
+    cfg : Config
+        The scenario.
+
+    Returns
+    -------
+    (message, allowed) or None
+        The refusal (the same line from ``seamanip check`` and ``run``).
+    """
+    H = cfg.simulation.step_s
+    if not H:  # single rate: everything at the tether's own stable step
+        return None
+    bound, what, lam = coupling_step_bound(cfg)
+    if H <= bound * (1 + 1e-12):
+        return None
+    return (f"coupling step above the RK4 stability of the {what} mode "
+            f"(|lambda| = {lam:.0f} 1/s)", f"step_s <= {bound:.4g} s")
 
 
 def _body(vm: rv.RovModel, u: np.ndarray, x0: np.ndarray) -> AttachedBody:
@@ -264,21 +347,10 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             "tether.EA_N", value=cfg.tether.EA_N,
             allowed="a stiffness, length and start position with a static catenary") from None
     target = L0 + cfg.winch.payout_m
-    H = cfg.simulation.step_s
-    if H:  # the drum is stepped by RK4 at the coupling step: its own mode bounds it
-        from seamanip.actuators.winch import winch_rhs
-        from seamanip.sim.stability import rk4_step_bound
-
-        T0 = float(sol.tension[0])  # the drum's load at the start (first segment)
-        cmd = WinchCommand("length", target)
-        bound, _, lam = rk4_step_bound(lambda xw: winch_rhs(winch, xw, cmd, T0),
-                                       np.array([0.0, target, 0.0]), (0, 2),
-                                       lambda i: "winch")  # holding: loops unsaturated
-        if H > bound:
-            raise SimulationError(
-                f"coupling step {H:.4g} s is above the RK4 stability of the winch drum mode "
-                f"(|lambda| = {lam:.0f} 1/s)", "simulation.step_s", value=H,
-                allowed=f"<= {bound:.4g} s")
+    problem = coupling_step_problem(cfg)  # again: a Config built by model_copy skips it
+    if problem is not None:
+        raise SimulationError(problem[0], "simulation.step_s", value=cfg.simulation.step_s,
+                              allowed=problem[1])
     duration = min(cfg.simulation.duration_s, 4.0) if ctx.quick else cfg.simulation.duration_s
     n_out = max(1, int(round(duration / cfg.outputs.dt_s)))
     t = np.linspace(0.0, n_out * cfg.outputs.dt_s, n_out + 1)
