@@ -89,9 +89,10 @@ CASE_BY_CASE = {"rov_camera_stabilised": "_locked", "ship_arm_aiming": "_undistu
 
 #: wall time allowed from Ctrl-C to the results so far being on disk [s]: the run loop
 #: polls the stop request every 0.2 s, the payout driver every output sample, the depth
-#: study between cases (a case is one Cummins run); the save comes before the figures.
-#: Generous bounds: the suite runs on a loaded machine.
-CTRL_C_SAVE_S = {"ship_arm_depths": 60.0}
+#: study's Cummins integration every 32 steps (tests/reliability/
+#: test_long_computations_stop.py measures these within a second); the save comes before
+#: the figures. Generous bounds: the suite runs on a loaded machine.
+CTRL_C_SAVE_S: dict[str, float] = {}
 CTRL_C_SAVE_DEFAULT_S = 10.0
 
 SEED = int(os.environ.get("SEAMANIP_KILL_SEED", time.time_ns() % 2**32))

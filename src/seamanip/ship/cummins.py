@@ -62,6 +62,18 @@ External forces
 Newmark predictors (explicit in the fed-back force; :func:`simulate`). Without either the
 integration is exactly the one above.
 
+Stop requests
+-------------
+With ``should_stop`` (a run's Ctrl-C flag), :func:`simulate` polls it between blocks of
+4096 samples of the excitation and the elevation (about 0.4 s of wall time for the
+shipped 280 components; the blocks of :meth:`~seamanip.waves.sea.WaveComponents.response`,
+so the series are bit for bit those of one call) and every :data:`STOP_POLL_STEPS` steps
+of the integration (about 20 ms at 0.6 ms a step); once it turns True it raises
+:class:`SimulationStopped` carrying the samples computed so far (the prefix of the whole
+run, bit for bit). An exception rather than a shorter dataset: a
+caller that needs the whole record (a lead-in then a window) cannot use a part of it by
+mistake.
+
 Excitation
 ----------
 ``F(t) = Re sum_i c_i F_exc(w_i, beta) exp(-i w_i t)`` with the sea's complex amplitudes
@@ -84,9 +96,32 @@ from scipy.special import sici
 
 from seamanip.frames import zup_to_frd_rpy, zup_to_frd_vec
 from seamanip.ship.rao import HydroDatabase
+from seamanip.waves.sea import _TIME_CHUNK as _SEA_BLOCK  # sea.response's blocks
 from seamanip.waves.sea import WaveComponents
 
 Array = NDArray[np.float64]
+
+#: Newmark steps between two polls of ``simulate``'s ``should_stop``.
+STOP_POLL_STEPS = 32
+
+
+class SimulationStopped(Exception):  # noqa: N818  (a requested stop, not an error)
+    """:func:`simulate` was asked to stop (``should_stop()`` turned True) before the end.
+
+    Parameters
+    ----------
+    t : float
+        Time of the last sample computed [s] (NaN: stopped before the integration).
+    partial : xarray.Dataset or None
+        :func:`simulate`'s dataset of the samples ``0 .. t`` (a prefix of the whole run);
+        None when stopped while the excitation was computed.
+    """
+
+    def __init__(self, t: float, partial: xr.Dataset | None) -> None:
+        super().__init__(f"Cummins integration stopped at t = {t:.6g} s")
+        self.t = t
+        self.partial = partial
+
 
 #: Lower-case dof names used in the outputs (paper 001's names).
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
@@ -481,7 +516,8 @@ def build_cummins_model(
 
 
 def excitation_force(
-    model: CumminsModel, sea: WaveComponents, t: ArrayLike, *, energy_warn: float = 0.01
+    model: CumminsModel, sea: WaveComponents, t: ArrayLike, *, energy_warn: float = 0.01,
+    should_stop: Callable[[], bool] | None = None,
 ) -> Array:
     """Wave excitation force time series ``F(t)`` [N, N m], shape (T, 6).
 
@@ -494,10 +530,17 @@ def excitation_force(
     energy_warn : float
         Warn when more than this fraction of the sea's variance lies outside the
         database's frequency range (its excitation is set to zero).
+    should_stop : callable, optional
+        Polled between blocks of samples (module docstring, "Stop requests").
 
     Returns
     -------
     ndarray, shape (T, 6)
+
+    Raises
+    ------
+    SimulationStopped
+        When ``should_stop()`` turned True (``partial`` None).
     """
     db = model.db
     same = (np.isinf(sea.depth) and np.isinf(db.water_depth)) or np.isclose(
@@ -518,7 +561,21 @@ def excitation_force(
             f"[{we[0]:.3g}, {we[-1]:.3g}] rad/s and gets no excitation",
             stacklevel=2,
         )
-    return sea.response(X, t)
+    return _blocks(lambda tb: sea.response(X, tb), np.atleast_1d(np.asarray(t, float)),
+                   should_stop)
+
+
+def _blocks(fn: Callable[[Array], Array], t: Array,
+            should_stop: Callable[[], bool] | None) -> Array:
+    """``fn(t)`` by blocks of ``fn``'s own time chunks, polling ``should_stop`` between."""
+    if should_stop is None:
+        return fn(t)
+    parts = []
+    for i0 in range(0, t.size, _SEA_BLOCK):
+        if should_stop():
+            raise SimulationStopped(float("nan"), None)
+        parts.append(fn(t[i0:i0 + _SEA_BLOCK]))
+    return np.concatenate(parts, axis=0)
 
 
 def simulate(
@@ -532,6 +589,7 @@ def simulate(
     external_force: ArrayLike | None = None,
     force_feedback: Callable[[float, Array, Array], ArrayLike] | None = None,
     quad_iterations: int = 4,
+    should_stop: Callable[[], bool] | None = None,
 ) -> xr.Dataset:
     """Integrate the Cummins equation (Newmark average acceleration, module docstring).
 
@@ -564,6 +622,10 @@ def simulate(
         bit for bit. The force applied at each sample is returned as ``feedback_force``.
     quad_iterations : int
         Fixed-point iterations per step for the quadratic damping.
+    should_stop : callable, optional
+        A run's Ctrl-C flag, polled while the excitation is computed and every
+        :data:`STOP_POLL_STEPS` steps (module docstring, "Stop requests"); once it
+        returns True the integration ends.
 
     Returns
     -------
@@ -571,6 +633,11 @@ def simulate(
         ``position``, ``velocity``, ``acceleration`` (time, dof), ``excitation_force``
         (time, dof), ``wave_elevation`` (time; at the database origin) with units attrs;
         with ``force_feedback`` also ``feedback_force`` (time, dof).
+
+    Raises
+    ------
+    SimulationStopped
+        When ``should_stop()`` turned True, with the samples computed so far.
     """
     dt = model.dt
     if not duration > dt:
@@ -580,8 +647,8 @@ def simulate(
     F = np.zeros((n, 6))
     eta = np.zeros(n)
     if sea is not None:
-        F = excitation_force(model, sea, t)
-        eta = sea.elevation(t)
+        F = excitation_force(model, sea, t, should_stop=should_stop)
+        eta = _blocks(sea.elevation, t, should_stop)
         if ramp_time > 0:
             r = np.where(t < ramp_time, 0.5 * (1.0 - np.cos(np.pi * t / ramp_time)), 1.0)
             F = F * r[:, None]
@@ -619,6 +686,13 @@ def simulate(
             - bq * np.abs(V[0]) * V[0]
         )
     for i in range(n - 1):
+        if should_stop is not None and i % STOP_POLL_STEPS == 0 and should_stop():
+            k = i + 1  # samples 0 .. i are complete
+            part = _dataset(model, t[:k], X[:k], V[:k], Acc[:k], F[:k], eta[:k], sea,
+                            ramp_time)
+            if Ffb is not None:
+                part["feedback_force"] = (("time", "dof"), Ffb[:k], _FEEDBACK_ATTRS)
+            raise SimulationStopped(float(t[i]), part)
         m = min(i + 1, nk - 1)
         hist = dt * np.tensordot(Kr[nk - 1 - m :], Vw[i + 1 - m : i + 1], axes=([0, 2], [0, 1]))
         vs = V[i] + 0.5 * dt * Acc[i]
@@ -638,10 +712,12 @@ def simulate(
         Vw[i + 1] = V[i + 1]
     ds = _dataset(model, t, X, V, Acc, F, eta, sea, ramp_time)
     if Ffb is not None:
-        ds["feedback_force"] = (("time", "dof"), Ffb,
-                                {"units": "N (surge-heave); N m (roll-yaw)",
-                                 "long_name": "state-dependent external force (force_feedback)"})
+        ds["feedback_force"] = (("time", "dof"), Ffb, _FEEDBACK_ATTRS)
     return ds
+
+
+_FEEDBACK_ATTRS = {"units": "N (surge-heave); N m (roll-yaw)",
+                   "long_name": "state-dependent external force (force_feedback)"}
 
 
 def _feedback(fn: Callable[[float, Array, Array], ArrayLike], t: float, x: Array,

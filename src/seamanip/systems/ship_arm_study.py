@@ -59,7 +59,13 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from seamanip.frames import G_PAPERS as G_STANDARD
-from seamanip.ship.cummins import CumminsModel, build_cummins_model, point_motion, simulate
+from seamanip.ship.cummins import (
+    CumminsModel,
+    SimulationStopped,
+    build_cummins_model,
+    point_motion,
+    simulate,
+)
 from seamanip.ship.rao import HydroDatabase, load_hydro_database, point_rao, rao, response_std
 from seamanip.systems import paper001_arm as pa
 from seamanip.systems.ship_arm import MOUNT_DECK_MIDSHIP, ShipArm, ShipMotion, joint_torques
@@ -409,6 +415,7 @@ def cummins_model(cfg: StudyConfig, db: HydroDatabase) -> CumminsModel:
 def simulate_case(
     cfg: StudyConfig, case: SeaCase, db: HydroDatabase, *, model: CumminsModel | None = None,
     lead_in_s: float | None = None, window_s: float | None = None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> xr.Dataset:
     """Cummins ship motion for one case, time measured from the start of the window.
 
@@ -424,12 +431,19 @@ def simulate_case(
         Default ``cfg.lead_in_s``.
     window_s : float, optional
         Length simulated after the lead-in (default ``cfg.trajectory_duration_s``).
+    should_stop : callable, optional
+        A stop request polled during the integration (:func:`seamanip.ship.cummins.simulate`).
 
     Returns
     -------
     xarray.Dataset
         :func:`seamanip.ship.cummins.simulate`'s dataset (Z-up, about the CoG) over
         ``time`` in ``[-lead_in, window]``; ``time = 0`` is the start of the window.
+
+    Raises
+    ------
+    seamanip.ship.cummins.SimulationStopped
+        When ``should_stop()`` turned True before the end.
     """
     lead = cfg.lead_in_s if lead_in_s is None else float(lead_in_s)
     win = cfg.trajectory_duration_s if window_s is None else float(window_s)
@@ -437,7 +451,7 @@ def simulate_case(
         raise ValueError(f"lead_in_s = {lead!r} s is shorter than ramp_s = {cfg.ramp_s!r} s")
     m = cummins_model(cfg, db) if model is None else model
     sea = case_sea(cfg, case, lead)
-    ds = simulate(m, lead + win, sea, ramp_time=cfg.ramp_s)
+    ds = simulate(m, lead + win, sea, ramp_time=cfg.ramp_s, should_stop=should_stop)
     t = ds["time"].values - lead
     ds = ds.assign_coords(time=("time", np.round(t / cfg.dt_s) * cfg.dt_s,
                                 {"units": "s", "long_name": "time from the window start"}))
@@ -544,7 +558,8 @@ def undisturbed_case(cfg: StudyConfig) -> CaseResult:
 
 
 def disturbed_case(
-    cfg: StudyConfig, case: SeaCase, db: HydroDatabase, model: CumminsModel | None = None
+    cfg: StudyConfig, case: SeaCase, db: HydroDatabase, model: CumminsModel | None = None,
+    should_stop: Callable[[], bool] | None = None,
 ) -> CaseResult:
     """Ship motion and arm torques of one disturbed case on the window grid.
 
@@ -556,12 +571,19 @@ def disturbed_case(
         Database of the case's depth.
     model : CumminsModel, optional
         Prebuilt :func:`cummins_model`.
+    should_stop : callable, optional
+        A stop request polled during the Cummins integration.
 
     Returns
     -------
     CaseResult
+
+    Raises
+    ------
+    seamanip.ship.cummins.SimulationStopped
+        When ``should_stop()`` turned True before the case was done.
     """
-    full = simulate_case(cfg, case, db, model=model)
+    full = simulate_case(cfg, case, db, model=model, should_stop=should_stop)
     w = window(full, cfg.trajectory_duration_s, cfg.dt_s)
     t = w["time"].values
     motion = ShipMotion.from_dataset(w.assign_coords(time=t - t[0]))
@@ -595,8 +617,11 @@ def depth_study(
     progress : callable, optional
         ``progress(fraction, message)``.
     should_stop : callable, optional
-        Checked before each disturbed case; when it returns True the cases done so far
-        are returned.
+        Checked before each disturbed case and every few steps of its Cummins
+        integration (about every 20 ms of wall time); when it returns True the cases done
+        so far are returned (the case running is dropped: its lead-in alone holds nothing
+        the dataset keeps, and a case is kept whole or not at all, so the dataset stays a
+        prefix of the whole study along ``case``).
     on_case : callable, optional
         Called after each finished case (the undisturbed one first) with a zero-argument
         callable that builds the dataset of the cases done so far (the first cases of the
@@ -627,7 +652,10 @@ def depth_study(
         key = id(db)
         if key not in models:
             models[key] = cummins_model(cfg, db)
-        results.append(disturbed_case(cfg, case, db, models[key]))
+        try:
+            results.append(disturbed_case(cfg, case, db, models[key], should_stop))
+        except SimulationStopped:
+            break
         if on_case is not None:
             on_case(lambda done=list(results): _dataset(cfg, done))
     prog(1.0, "done")
@@ -744,7 +772,8 @@ def seed_statistics(
     progress : callable, optional
         ``progress(fraction, message)``.
     should_stop : callable, optional
-        Checked before each realisation; the seeds done so far are used.
+        Checked before each realisation and during its Cummins integrations; the seeds
+        done so far are used (a realisation stopped midway is dropped whole).
     first : xarray.Dataset, optional
         A :func:`depth_study` result of ``cfg`` (its seed, ``cfg.seed``) counted as the
         first realisation without running it again.
@@ -779,16 +808,22 @@ def seed_statistics(
         if should_stop is not None and should_stop():
             break
         c_seed = replace(cfg, seed=int(seed))
-        for k, case in enumerate(cfg.cases):
-            prog((i * len(cfg.cases) + k) / n, f"seed {seed}: {case.name}")
-            db = _database_for(databases, case)
-            if id(db) not in models:
-                models[id(db)] = cummins_model(cfg, db)
-            r = disturbed_case(c_seed, case, db, models[id(db)])
-            a = np.abs(r.tau)
-            idx = np.argmax(a, axis=0)
-            peaks[case.name].append(a[idx, np.arange(a.shape[1])])
-            when[case.name].append(r.t[idx] - r.t[0])
+        got: list[tuple[str, np.ndarray, np.ndarray]] = []
+        try:
+            for k, case in enumerate(cfg.cases):
+                prog((i * len(cfg.cases) + k) / n, f"seed {seed}: {case.name}")
+                db = _database_for(databases, case)
+                if id(db) not in models:
+                    models[id(db)] = cummins_model(cfg, db)
+                r = disturbed_case(c_seed, case, db, models[id(db)], should_stop)
+                a = np.abs(r.tau)
+                idx = np.argmax(a, axis=0)
+                got.append((case.name, a[idx, np.arange(a.shape[1])], r.t[idx] - r.t[0]))
+        except SimulationStopped:
+            break
+        for name, p, tp in got:
+            peaks[name].append(p)
+            when[name].append(tp)
         done.append(int(seed))
     prog(1.0, "done")
     out: dict[str, dict[str, dict[str, Any]]] = {}

@@ -295,8 +295,12 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     cfg : Config
     ctx : RunContext
         ``quick`` uses ``sea.quick_lead_in_s``; ``progress`` gets one step per case;
-        ``should_stop`` is checked between cases (the cases done are returned);
-        ``checkpoint`` receives the dataset of the cases done after each case.
+        ``should_stop`` is polled between cases and every few steps of each case's
+        Cummins integration (about every 20 ms): the cases done are returned, the one
+        running dropped (a dataset of whole cases, a prefix of the full study along
+        ``case``), and a stop during the seed statistics keeps the realisations done and
+        marks the run incomplete; ``checkpoint`` receives the dataset of the cases done
+        after each case.
 
     Returns
     -------
@@ -311,6 +315,8 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     cache: dict[Path, object] = {}
     dbs = {}
     for name, p in paths.items():
+        if ctx.should_stop():  # (0.6 s a database): the study then keeps the undisturbed case
+            break
         if p not in cache:
             ctx.log(f"database {p}")
             cache[p] = load_hydro_database(p)
@@ -368,6 +374,8 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             c: {j: row["peaks_Nm"] for j, row in d.items()} for c, d in stats.items()}
         summary["seed_statistics_seeds"] = next(iter(next(iter(stats.values())).values()))[
             "seeds"] if stats else []
+        # stopped during the realisations: the study asked for is not complete
+        complete = not stats or len(summary["seed_statistics_seeds"]) == n_seeds
     summary["ship_motion_std"] = {
         c: {d: float(np.std(ds[d].sel(case=c).values)) for d in sas.DOF_NAMES}
         for c in ds["case"].values.tolist() if c != "undisturbed"}
