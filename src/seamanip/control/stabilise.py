@@ -208,6 +208,17 @@ class CameraStabiliser:
         Hold ``q = q_lock`` instead (the locked-platform baseline).
     q_lock : array_like (3,)
     name : str
+    implementation : {"fast", "reference"}
+        ``"fast"`` (default): the whole sample in one compiled call
+        (:func:`seamanip.control.kernels.stabiliser_step`, loaded when the controller is
+        built, so never inside a timed run; equal to the reference to ~1e-12,
+        ``tests/control/test_stabiliser_kernel.py``); ``"reference"``: the numpy code of
+        this module (:func:`platform_ik`, :func:`~seamanip.kinematics.chain.jacobian`,
+        :func:`~seamanip.dynamics.rnea.rnea`). Measured per sample on paper 000's platform:
+        ~3.3 ms (reference) against ~0.01 ms (``benchmarks/bench_stabiliser.py``). The fast
+        path needs a 3-joint platform; a sample it cannot compute (non-finite
+        ``hull_quat`` or ``q``, a target on the camera or straight above it, a singular
+        Jacobian) goes through the reference code, which raises or returns NaN as before.
     """
 
     system: Any
@@ -222,6 +233,7 @@ class CameraStabiliser:
     lock: bool = False
     q_lock: ArrayLike = (0.0, 0.0, 0.0)
     name: str = "stabiliser"
+    implementation: str = "fast"
     _Rd: Array | None = field(default=None, init=False, repr=False)
     _qd_prev: Array | None = field(default=None, init=False, repr=False)
     n_ik_failures: int = field(default=0, init=False)
@@ -232,7 +244,12 @@ class CameraStabiliser:
                              "'point'.")
         if self.mode == "point" and self.target_point is None:
             raise ValueError("CameraStabiliser: mode 'point' needs target_point (NED, m).")
+        if self.implementation not in ("fast", "reference"):
+            raise ValueError(f"CameraStabiliser: implementation = {self.implementation!r}; "
+                             "allowed 'fast' or 'reference'.")
         d = self.system.rmp.drives
+        if self.implementation == "fast":
+            self._init_fast()
         self._N = np.array([x.gear_ratio for x in d])
         self._k = np.array([x.motor.k for x in d])
         self._R = np.array([x.motor.R for x in d])
@@ -240,12 +257,72 @@ class CameraStabiliser:
         self._tc = np.array([x.friction.tau_c for x in d])
         self._vs = np.array([x.friction.v_stribeck for x in d])
 
+    def _init_fast(self) -> None:
+        from seamanip.control import kernels as ck
+        from seamanip.dynamics.kernels import pack_chain
+
+        chain = self.system.rmp.chain
+        n = chain.n
+        if n != 3:
+            raise ValueError(f"CameraStabiliser: implementation 'fast' needs a 3-joint "
+                             f"platform; the chain {chain.name!r} has {n} joints (use "
+                             "'reference').")
+        self._ck = ck
+        self._cp = pack_chain(chain)
+        self._Rtool = np.ascontiguousarray(np.asarray(chain.tool, float)[:3, :3])
+        self._dp = ck.pack_drives(self.system.rmp.drives)
+        g = float(self.system.gravity)
+        self._par = ck.pack_params(n, float(self.kp), float(self.kd), g, self.mode == "point",
+                                   bool(self.lock), bool(self.rate_feedforward),
+                                   bool(self.torque_feedforward), self.target_point,
+                                   self.q_lock)
+        self._st = ck.new_state(n)
+        self._m = np.zeros(ck.measurement_size(n))
+        self._slices = (slice(0, 4), slice(4, 7), slice(7, 7 + n), slice(7 + n, 7 + 2 * n),
+                        slice(7 + 2 * n, 10 + 2 * n))
+        ck.ensure_loaded(self._cp)
+
     def reset(self) -> None:
         """Forget the captured target and the IK warm start."""
         self._Rd = None if self.target_rotation is None else np.asarray(self.target_rotation,
                                                                           float)
         self._qd_prev = None
         self.n_ik_failures = 0
+        if self.implementation == "fast":
+            self._st = self._ck.new_state(self.system.rmp.chain.n, self._Rd)
+
+    def _step_fast(self, m: Mapping[str, Array]) -> dict[str, Array]:
+        ck = self._ck
+        buf = self._m
+        s_quat, s_rate, s_q, s_qd, s_cam = self._slices
+        buf[s_quat] = m["hull_quat"]
+        buf[s_rate] = m["hull_rate"]
+        buf[s_q] = m["q"]
+        buf[s_qd] = m["qd"]
+        if self._par[ck.P_POINT] > 0.5 and not self.lock:
+            buf[s_cam] = m["camera_position"]
+        out = np.empty((3, 3))
+        code = ck.stabiliser_step(self._cp, self._Rtool, self._dp, self._par, self._st, buf,
+                                  out)
+        if code < 0:  # an error or a non-finite reading: the reference decides
+            return self._reference_sample(m)
+        self.n_ik_failures += code == ck.IK_FAILED
+        return {"V_joint": out[0], "q_d": out[1], "qd_d": out[2]}
+
+    def _reference_sample(self, m: Mapping[str, Array]) -> dict[str, Array]:
+        """The reference code on the fast path's state (its errors, its NaNs)."""
+        ck, st, n = self._ck, self._st, self.system.rmp.chain.n
+        self._Rd = st[ck.S_RD:ck.S_RD + 9].reshape(3, 3).copy() if st[ck.S_HAVE_RD] else None
+        self._qd_prev = st[ck.S_Q:ck.S_Q + n].copy() if st[ck.S_HAVE_Q] else None
+        try:
+            return self._step_reference(m)
+        finally:
+            st[ck.S_HAVE_RD] = float(self._Rd is not None)
+            if self._Rd is not None:
+                st[ck.S_RD:ck.S_RD + 9] = np.asarray(self._Rd, float).ravel()
+            st[ck.S_HAVE_Q] = float(self._qd_prev is not None)
+            if self._qd_prev is not None:
+                st[ck.S_Q:ck.S_Q + n] = self._qd_prev
 
     def step(self, t: float, m: Mapping[str, Array]) -> dict[str, Array]:
         """One sample.
@@ -264,6 +341,11 @@ class CameraStabiliser:
             ``V_joint`` (3,) joint motor voltages [V]; ``q_d``, ``qd_d`` (3,) demanded joint angles
             and rates.
         """
+        if self.implementation == "fast":
+            return self._step_fast(m)
+        return self._step_reference(m)
+
+    def _step_reference(self, m: Mapping[str, Array]) -> dict[str, Array]:
         chain = self.system.rmp.chain
         R_h = fr.quat_to_matrix(fr.quat_normalize(np.asarray(m["hull_quat"], float)))
         w_h = np.asarray(m["hull_rate"], float)
