@@ -597,3 +597,65 @@ def test_third_party_databases_drive_rao_and_cummins():
     period = 2 * np.pi / natural_frequency(dw, 2)
     assert np.mean(np.diff(up)) == pytest.approx(period, rel=0.02)
     assert np.max(np.abs(runs[1].position.values[:, 2] - z)) < 0.015 * 0.1
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])
+def test_written_files_honour_the_umask(barge, tmp_path, umask):
+    """WAMIT, BEMIO and netCDF files get mode 0o666 minus the umask, as any file a program
+    creates (they were 0o600, the mode of tempfile.mkstemp's temporaries)."""
+    import os
+    import stat
+
+    old = os.umask(umask)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # BEMIO drops omega = 0
+            files = (write_database(barge, tmp_path / "w") + write_database(barge, tmp_path
+                                                                             / "b.h5")
+                     + write_database(barge, tmp_path / "n.nc"))
+    finally:
+        os.umask(old)
+    assert len(files) >= 6
+    for f in files:
+        assert stat.S_IMODE(f.stat().st_mode) == 0o666 & ~umask, (f.name, oct(umask))
+    assert not list(tmp_path.glob(".*tmp"))
+    assert_same_database(barge, read_database(tmp_path / "n.nc"), 1e-13)
+    assert_same_database(barge, read_database(tmp_path / "w.1"), 1e-6)
+    a = load_hydro_database(barge)
+    b = load_hydro_database(read_database(tmp_path / "b.h5"))  # the in-memory HDF5 file
+    assert rel_err(a.added_mass[1:], b.added_mass) < 1e-13
+
+
+def test_a_full_disk_leaves_every_file_of_a_set_untouched(barge, tmp_path, monkeypatch):
+    """ENOSPC while the third WAMIT file is written: the files of the previous write are
+    unchanged (none replaced, although two new ones were complete), no temporary file is
+    left, and the error is the OSError."""
+    import errno
+    import os
+
+    import seamanip.sim.results as results
+
+    out = tmp_path / "db"
+    first = write_database(barge, out, digits=6)
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    opened = []
+    real_write, real_open = os.write, os.open
+
+    def open_(path, flags, mode=0o777):
+        fd = real_open(path, flags, mode)
+        opened.append(fd)
+        return fd
+
+    def write(fd, data):  # the third temporary file hits the full disk
+        if len(opened) == 3:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real_write(fd, data)
+
+    monkeypatch.setattr(results.os, "open", open_)
+    monkeypatch.setattr(results.os, "write", write)
+    with pytest.raises(OSError) as e:
+        write_database(barge, out)  # 16 digits: every file would change
+    assert e.value.errno == errno.ENOSPC
+    monkeypatch.undo()
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+    assert len(first) >= 3 and len(opened) == 3 and not list(tmp_path.glob(".*tmp"))

@@ -850,6 +850,9 @@ def build_database(
 def save_database(ds: xr.Dataset, path: str | Path) -> Path:
     """Write a database to netCDF4 (h5netcdf engine), complex values split re/im.
 
+    Serialised in memory and written atomically, honouring the umask
+    (:func:`seamanip.sim.results.write_bytes_atomic`, as ``results.nc``).
+
     Parameters
     ----------
     ds : xarray.Dataset
@@ -874,8 +877,9 @@ def save_database(ds: xr.Dataset, path: str | Path) -> Path:
             out[c] = out[c].astype(str)
     enc = {v: {"zlib": True, "complevel": 4} for v in out.data_vars
            if np.issubdtype(out[v].dtype, np.number)}
-    out.to_netcdf(path, engine="h5netcdf", encoding=enc)
-    return path
+    from seamanip.sim.results import write_bytes_atomic
+
+    return write_bytes_atomic(path, memoryview(out.to_netcdf(engine="h5netcdf", encoding=enc)))
 
 
 def load_database(path: str | Path) -> xr.Dataset:

@@ -43,6 +43,7 @@ __all__ = [
     "variable",
     "write_bytes_atomic",
     "write_csv",
+    "write_files_atomic",
     "write_netcdf",
 ]
 
@@ -206,26 +207,61 @@ def write_bytes_atomic(
     Path
         ``path``.
     """
-    path = Path(path)
-    view = memoryview(data).cast("B")
+    return write_files_atomic({Path(path): data}, check_space=check_space)[0]
+
+
+def write_files_atomic(
+    files: Mapping[Path, bytes | memoryview], *, check_space: bool = True
+) -> list[Path]:
+    """Write several files atomically as a group (:func:`write_bytes_atomic`'s procedure).
+
+    Every file is first written to a temporary file next to its target (mode ``0o666``
+    minus the umask) and flushed; only when all are on disk are they renamed onto their
+    targets. A failure before the renames (a full disk, an unwritable directory) removes
+    every temporary file and leaves every target untouched.
+
+    Parameters
+    ----------
+    files : mapping of Path to bytes
+        Target file (its directory must exist) -> content.
+    check_space : bool
+        Refuse (``ENOSPC``) before writing if a file system has not enough free space for
+        its files.
+
+    Returns
+    -------
+    list of Path
+        The targets, in the mapping's order.
+    """
+    items = [(Path(p), memoryview(d).cast("B")) for p, d in files.items()]
     if check_space:
-        check_free_space(path.parent, view.nbytes)
-    tmp = path.parent / f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.tmp"
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o666)
+        need: dict[Path, int] = {}
+        for p, view in items:
+            need[p.parent] = need.get(p.parent, 0) + view.nbytes
+        for directory, nbytes in need.items():
+            check_free_space(directory, nbytes)
+    tmps: list[Path] = []
     try:
-        try:
-            done = 0
-            while done < view.nbytes:
-                done += os.write(fd, view[done:])
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        os.replace(tmp, path)
+        for p, view in items:
+            tmp = p.parent / f".{p.name}.{os.getpid()}-{secrets.token_hex(4)}.tmp"
+            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL
+                         | getattr(os, "O_CLOEXEC", 0), 0o666)
+            tmps.append(tmp)
+            try:
+                done = 0
+                while done < view.nbytes:
+                    done += os.write(fd, view[done:])
+                os.fsync(fd)
+            finally:
+                os.close(fd)
+        for tmp, (p, _) in zip(tmps, items, strict=True):
+            os.replace(tmp, p)
     except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
+        for tmp in tmps:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
         raise
-    return path
+    return [p for p, _ in items]
 
 
 def netcdf_encoding(ds: xr.Dataset, compress: bool) -> dict[str, dict[str, Any]]:

@@ -212,22 +212,9 @@ def write_database(ds: xr.Dataset, path: str | Path, format: str | None = None,
         from seamanip.ship.formats.bemio import write_bemio
 
         return [write_bemio(ds, path, **given)]
-    import os
-    import tempfile
-
     from seamanip.ship.bem import save_database
 
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-    os.close(fd)
-    try:
-        save_database(ds, tmp)
-        os.replace(tmp, p)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return [p]
+    return [save_database(ds, path)]
 
 
 __all__ = ["FORMATS", "WRITABLE", "FormatError", "detect_format", "read_database",

@@ -8,17 +8,15 @@
   :mod:`seamanip.ship.cummins` consume.
 * :func:`check_physics`: reciprocity and passivity checks of read data (errors, not
   cleaning: a file is used as it is or refused).
-* :func:`atomic_write`: files written through a temporary file and ``os.replace``.
+* :func:`write_files`: a writer's files written atomically as a group, honouring the
+  umask (the procedure of :func:`seamanip.sim.results.write_files_atomic`).
 * :func:`export_arrays`: the SI arrays of a database, for the writers.
 """
 
 from __future__ import annotations
 
-import contextlib
 import json
-import os
-import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -73,43 +71,31 @@ class FormatError(ScenarioError):
 # ---------------------------------------------------------------------------------------
 # Atomic writes
 # ---------------------------------------------------------------------------------------
-@contextlib.contextmanager
-def atomic_write(paths: list[Path]) -> Iterator[list[Path]]:
-    """Write several files through temporaries; rename them into place only on success.
+def write_files(contents: Mapping[Path, bytes | memoryview]) -> list[Path]:
+    """Write a writer's files as a group, atomically, honouring the umask.
 
-    Each target is written as a temporary file in its own directory; when the block ends
-    without an exception all temporaries are ``os.replace``-d onto their targets (each file
-    appears whole or not at all; a failure before the renames leaves every target
-    untouched), otherwise they are deleted.
+    The parent directories are created, then
+    :func:`seamanip.sim.results.write_files_atomic` (the procedure of every file seamanip
+    writes, ``results.nc`` included): each file through a temporary file of mode ``0o666``
+    minus the umask, flushed, and all renamed onto their targets only once every one is on
+    disk (a failure before leaves every target untouched and no temporary file); a full
+    disk is refused before writing (``ENOSPC``).
 
     Parameters
     ----------
-    paths : list of Path
-        Target files.
+    contents : mapping of Path to bytes
+        Target file -> content.
 
-    Yields
-    ------
+    Returns
+    -------
     list of Path
-        Temporary paths to write, in the order of ``paths``.
+        The files written, in the mapping's order.
     """
-    tmps: list[Path] = []
-    try:
-        for p in paths:
-            p.parent.mkdir(parents=True, exist_ok=True)
-            fd, name = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-            os.close(fd)
-            tmps.append(Path(name))
-        yield tmps
-        for t in tmps:
-            with open(t, "rb") as f:
-                os.fsync(f.fileno())
-        for t, p in zip(tmps, paths, strict=True):
-            os.replace(t, p)
-        tmps = []
-    finally:
-        for t in tmps:
-            with contextlib.suppress(FileNotFoundError):
-                t.unlink()
+    from seamanip.sim.results import write_files_atomic
+
+    for p in contents:
+        p.parent.mkdir(parents=True, exist_ok=True)
+    return write_files_atomic(contents)
 
 
 # ---------------------------------------------------------------------------------------

@@ -40,6 +40,7 @@ Conventions
 
 from __future__ import annotations
 
+import io
 import warnings
 from pathlib import Path
 from typing import Any
@@ -51,10 +52,10 @@ from seamanip.ship.formats._common import (
     NEGATIVE_DAMPING_TOL,
     SYMMETRY_TOL,
     FormatError,
-    atomic_write,
     check_physics,
     export_arrays,
     make_dataset,
+    write_files,
 )
 
 
@@ -300,7 +301,8 @@ def write_bemio(ds: xr.Dataset, path: str | Path, *, scaled: bool = False) -> Pa
         put(f, f"{grp}/phase", np.angle(Xw), "Phase angle of excitation force", "rad")
 
     norm = "" if scaled else " (normalized by rho, rho*w, rho*g)"
-    with atomic_write([path]) as (tmp,), h5py.File(tmp, "w") as f:
+    buf = io.BytesIO()  # HDF5 writes into memory; the bytes go to disk atomically
+    with h5py.File(buf, "w") as f:
         b = "body1"
         h = f"{b}/hydro_coeffs"
         f.create_dataset("bem_data/code", data="seamanip (Capytaine)")
@@ -341,7 +343,7 @@ def write_bemio(ds: xr.Dataset, path: str | Path, *, scaled: bool = False) -> Pa
         else:
             f.create_dataset(f"{sp}/water_depth", data="infinite")
         put(f, f"{sp}/wave_dir", np.rad2deg(a.beta), "Wave direction", "deg")
-    return path
+    return write_files({path: buf.getbuffer()})[0]
 
 
 __all__ = ["read_bemio", "write_bemio"]

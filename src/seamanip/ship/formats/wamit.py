@@ -56,10 +56,10 @@ from seamanip.ship.formats._common import (
     NEGATIVE_DAMPING_TOL,
     SYMMETRY_TOL,
     FormatError,
-    atomic_write,
     check_physics,
     export_arrays,
     make_dataset,
+    write_files,
 )
 
 #: Extensions of a WAMIT file set (numeric outputs and the side files read for units).
@@ -727,10 +727,8 @@ def write_wamit(
                 for i in range(6) for j in range(6)]
     content[".mmx"] = mmx
     targets = [stem.with_name(stem.name + ext) for ext in content]
-    with atomic_write(targets) as tmps:
-        for t, lines in zip(tmps, content.values(), strict=True):
-            t.write_text("".join(lines), encoding="utf-8")
-    return targets
+    return write_files({t: "".join(lines).encode("utf-8")
+                        for t, lines in zip(targets, content.values(), strict=True)})
 
 
 __all__ = ["DOFS", "read_wamit", "wamit_stem", "write_wamit"]
