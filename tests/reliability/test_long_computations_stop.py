@@ -1,4 +1,4 @@
-"""Ctrl-C inside a long computation that is not the run loop: the Cummins ship motion.
+"""Ctrl-C inside a long computation outside the run loop: the Cummins ship motion.
 
 The depth study's cases are each one Cummins integration (8600 Newmark steps for the
 shipped 400 s lead-in and 30 s window, about 5 s of wall time). A stop request used to be
@@ -10,7 +10,10 @@ honoured only between cases. Now :func:`seamanip.ship.cummins.simulate` polls it
 * the depth study returns the cases done (the running one dropped), equal to those of the
   uninterrupted study, within a second of the request;
 * the scenario kind returns them as an incomplete result, and a stop during the seed
-  statistics marks the run incomplete instead of drawing figures before the save.
+  statistics marks the run incomplete instead of drawing figures before the save;
+* kinds that compute the ship motion before their run loop (``ship_arm_aiming``, the
+  ``assembly`` kind's ship branch) end the run within a second when stopped there, keeping
+  nothing (there is no result yet).
 
 The stop requests come from a timer thread, as Ctrl-C's handler sets the run's flag.
 """
@@ -160,3 +163,31 @@ def test_kind_returns_an_incomplete_result_within_a_second(tmp_path):
             assert 1 <= len(result.summary["seed_statistics_seeds"]) < 3
         assert np.isfinite(result.dataset["joint_torque"].values).all()
         print(f"stop during the {why}: {latency * 1e3:.0f} ms after the request")
+
+
+class _ArmedFlag(_Flag):
+    """A :class:`_Flag` whose timer starts at its first poll (the computation has begun)."""
+
+    def __call__(self) -> bool:
+        if not hasattr(self, "timer"):
+            self.start()
+        return super().__call__()
+
+
+@pytest.mark.parametrize("name", ["ship_arm_aiming", "assembly_ship_platform"])
+def test_stop_during_the_ship_motion_ends_the_run_within_a_second(tmp_path, name):
+    """Kinds whose ship motion is computed before the run loop starts (a 400 s lead-in, ~5 s
+    of Cummins steps): stopped there they have no result yet, so the run ends at once
+    (KeyboardInterrupt: `seamanip run` prints one line, exit 130) and leaves nothing behind:
+    no results directory, no partial results, no temporary file, the lock released."""
+    from seamanip.scenarios.run import run_to_directory
+
+    sc = load_scenario(SCEN / f"{name}.toml")
+    flag = _ArmedFlag(0.3)
+    out = tmp_path / "out"
+    with pytest.raises(KeyboardInterrupt):
+        run_to_directory(sc, out, should_stop=flag)
+    latency = flag.latency()
+    assert latency < STOP_S, latency
+    assert sorted(p.name for p in tmp_path.iterdir()) == [], list(tmp_path.iterdir())
+    print(f"{name}: stopped {latency * 1e3:.0f} ms after the request")

@@ -17,7 +17,10 @@ few hundred steps) with the dataset computed so far, or with a zero-argument cal
 builds it. The layer writes it to ``DIR.partial/results.nc`` (the first call at once, then at
 most every ``checkpoint_interval_s`` seconds, atomically), so a crash or ``kill`` at 90 %
 keeps what the last checkpoint held (about the first 90 %). On Ctrl-C ``ctx.should_stop()``
-turns True: return the part computed with ``RunResult(..., complete=False)``.
+turns True: return the part computed with ``RunResult(..., complete=False)``. A long
+computation before the first result (a ship's Cummins motion over its lead-in) polls it
+too; stopped there, a kind has nothing to return and raises ``KeyboardInterrupt``, as a
+second Ctrl-C does: the run ends at once (exit code 130) and keeps nothing.
 
 Failures: a problem of the inputs found while running raises :class:`ScenarioInputError`;
 a physics failure the settings cause (non-finite state, a solve that does not converge)

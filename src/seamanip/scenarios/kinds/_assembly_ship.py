@@ -13,7 +13,7 @@ import numpy as np
 from seamanip.scenarios.base import RunContext, RunResult
 
 
-def build(cfg, base_dir=None):
+def build(cfg, base_dir=None, should_stop=None):
     """The plant and its initial state.
 
     Parameters
@@ -21,10 +21,17 @@ def build(cfg, base_dir=None):
     cfg : seamanip.scenarios.kinds.assembly.Config
     base_dir : Path, optional
         The scenario file's directory (a database file it names is relative to it).
+    should_stop : callable, optional
+        A run's stop request, polled during the ship's Cummins integration.
 
     Returns
     -------
     (ShipChainPlant, ndarray)
+
+    Raises
+    ------
+    seamanip.ship.cummins.SimulationStopped
+        When ``should_stop()`` turned True during the ship motion.
     """
     from seamanip import frames as fr
     from seamanip.scenarios.kinds.assembly import _chain_model, _reference, resolve_path
@@ -47,7 +54,8 @@ def build(cfg, base_dir=None):
         db = load_hydro_database(read_database(resolve_path(ship.database, base_dir)))
     else:
         db = sas.load_databases([sea.depth_m])[float(sea.depth_m)]
-    ds = sas.simulate_case(study, case, db, window_s=cfg.simulation.duration_s + 1.0)
+    ds = sas.simulate_case(study, case, db, window_s=cfg.simulation.duration_s + 1.0,
+                           should_stop=should_stop)
     ds = ds.sel(time=ds["time"] >= -1.0)
     motion = ShipMotion.from_dataset(ds)
     rmp = _chain_model(c, base_dir)
@@ -125,8 +133,13 @@ def run(cfg, ctx: RunContext) -> RunResult:
     RunResult
     """
     from seamanip.scenarios.kinds._common import run_loop
+    from seamanip.ship.cummins import SimulationStopped
 
-    plant, x0 = build(cfg, None if ctx.scenario_path is None else ctx.scenario_path.parent)
+    try:
+        plant, x0 = build(cfg, None if ctx.scenario_path is None else ctx.scenario_path.parent,
+                          ctx.should_stop)
+    except SimulationStopped:  # Ctrl-C during the ship motion: no result yet to keep
+        raise KeyboardInterrupt from None
     s = cfg.simulation
     T = min(s.duration_s, 10.0) if ctx.quick else s.duration_s
     r = run_loop(plant, x0, T, ctx, lambda rr: _dataset(cfg, plant, rr),

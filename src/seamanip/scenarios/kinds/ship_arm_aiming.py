@@ -24,6 +24,7 @@ the joint torques.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
@@ -185,7 +186,7 @@ def sampled_servo_radius(omega_n: float, zeta: float, period: float) -> float:
     return float(np.max(np.abs(np.linalg.eigvals(A))))
 
 
-def ship_motion(cfg: Config):
+def ship_motion(cfg: Config, should_stop: Callable[[], bool] | None = None):
     """Cummins ship motion of the configured sea over the window (Z-up ShipMotion).
 
     Parameters
@@ -193,12 +194,19 @@ def ship_motion(cfg: Config):
     cfg : Config
         The validated scenario (``sea`` and ``arm`` sections; ``simulation.duration_s``
         sets the window).
+    should_stop : callable, optional
+        A run's stop request, polled during the Cummins integration.
 
     Returns
     -------
     ShipMotion
         Z-up ship motion on the window grid, time starting at 0 (one second longer than
         ``simulation.duration_s``).
+
+    Raises
+    ------
+    seamanip.ship.cummins.SimulationStopped
+        When ``should_stop()`` turned True before the motion was complete.
     """
     from seamanip.systems import ship_arm_study as st
     from seamanip.systems.ship_arm import ShipMotion
@@ -210,7 +218,7 @@ def ship_motion(cfg: Config):
                           lead_in_s=sea.lead_in_s, trajectory_duration_s=round(dur / 0.05)
                           * 0.05, mount_zup_m=cfg.arm.mount_zup_m, arm_variant=cfg.arm.variant)
     dbs = st.load_databases([sea.depth_m], directory=sea.database_dir or None)
-    ds = st.simulate_case(scfg, case, dbs[float(sea.depth_m)])
+    ds = st.simulate_case(scfg, case, dbs[float(sea.depth_m)], should_stop=should_stop)
     w = st.window(ds, scfg.trajectory_duration_s, scfg.dt_s)
     t = w["time"].values
     return ShipMotion.from_dataset(w.assign_coords(time=t - t[0]))
@@ -400,8 +408,13 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     if ctx.quick:
         cfg = cfg.model_copy(update={"simulation": cfg.simulation.model_copy(
             update={"duration_s": min(cfg.simulation.duration_s, 5.0)})})
+    from seamanip.ship.cummins import SimulationStopped
+
     ctx.progress(0.0, "ship motion (Cummins)")
-    motion = ship_motion(cfg)
+    try:
+        motion = ship_motion(cfg, ctx.should_stop)
+    except SimulationStopped:  # Ctrl-C during the ship motion: no result yet to keep
+        raise KeyboardInterrupt from None
 
     def checkpoint(runs: dict) -> None:
         ctx.checkpoint(lambda: dataset(cfg, runs, motion))
