@@ -5,7 +5,9 @@
 * a Ctrl-C that arrives while the finished results are being written waits for the
   write: the complete results are kept (not only the last checkpoint);
 * ``ship_arm_aiming``: a servo bandwidth whose sampled loop is unstable is refused by
-  ``check`` (it used to diverge after the ship-motion stage, at run time).
+  ``check`` (it used to diverge after the ship-motion stage, at run time);
+* a real blow-up in the run loop and a static tether solve that fails are one line naming
+  the scenario field, exit 2, the samples before the blow-up kept.
 """
 
 from __future__ import annotations
@@ -55,6 +57,59 @@ def test_blow_up_with_numpy_warnings_is_one_line(tmp_path, monkeypatch):
         rc, so, se = call(["run", str(f), "--out", str(tmp_path / "o"), "--quiet"])
     assert rc == 2 and se.count("\n") == 1, se
     assert "simulation.step_s" in se and "RuntimeWarning" not in se and "overflow" not in se, se
+
+
+def test_blow_up_in_the_run_loop_stops_saves_and_names_time_block_and_field(tmp_path,
+                                                                           monkeypatch):
+    """A state that really goes non-finite in the one run loop (dx/dt = x^2 from x = 1:
+    infinite at t = 1 s), through the helper every kind uses and the scenario layer: one
+    line naming the time, the state block and the scenario field, exit 2, the samples
+    before the blow-up kept in DIR.partial (finite, a prefix of the run, complete = 0)."""
+    from seamanip.scenarios.kinds._common import run_loop
+    from seamanip.sim.results import read_netcdf, time_series_dataset
+    from seamanip.sim.system import Block, FunctionSystem
+
+    unstable = FunctionSystem(lambda t, x, u: np.array([x[0] ** 2]), 1,
+                              blocks=(Block("growth", 1, "1", "x of dx/dt = x^2"),))
+
+    def run(cfg, ctx):
+        return run_loop(unstable, [1.0], 2.0, ctx,
+                        lambda r: time_series_dataset(r.t, {"x": (r.x[:, 0], "1", "x")}),
+                        step_field="simulation.step_s", step_value=cfg.simulation.step_s,
+                        dt_out=0.01, method="fixed", step=cfg.simulation.step_s)
+
+    monkeypatch.setattr(oscillator, "run", run)
+    f = tmp_path / "s.toml"
+    f.write_text('kind = "oscillator"\n[simulation]\nduration_s = 2.0\nstep_s = 0.01\n')
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        rc, so, se = call(["run", str(f), "--out", str(tmp_path / "o"), "--quiet"])
+    assert rc == 2 and se.count("\n") == 1 and "Traceback" not in se, se
+    for part in (str(f), "simulation.step_s", "diverged at t = 1.0", "'growth'",
+                 "non-finite", "got 0.01", "o.partial"):
+        assert part in se, (part, se)
+    ds = read_netcdf(tmp_path / "o.partial" / "results.nc")
+    x, t = ds["x"].values, ds["time"].values
+    assert ds.attrs["complete"] == 0 and 0.9 < ds.attrs["failure_time_s"] < 1.1
+    assert np.all(np.isfinite(x)) and 0.9 < t[-1] < 1.1
+    early = t <= 0.8  # RK4 at 10 ms is accurate away from the singularity
+    np.testing.assert_allclose(x[early], 1.0 / (1.0 - t[early]), rtol=1e-4)
+    assert not (tmp_path / "o").exists()
+
+
+def test_static_tether_solve_failure_is_one_line_naming_EA_N(tmp_path):
+    """Issue finding 3: EA_N = 1e11 (the static solve does not converge) used to be an
+    internal error with a traceback."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    text = (root / "scenarios" / "rov_tether_payout.toml").read_text()
+    f = tmp_path / "stiff.toml"
+    f.write_text(text.replace("EA_N = 5.0e5", "EA_N = 1e11"))
+    rc, so, se = call(["run", str(f), "--out", str(tmp_path / "o"), "--quiet"])
+    assert rc == 2 and se.count("\n") == 1 and "Traceback" not in se, se
+    assert "tether.EA_N" in se and "static" in se and "got 100000000000.0" in se, se
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["stiff.toml"]
 
 
 def test_completed_run_with_numpy_warnings_gets_one_note(tmp_path, monkeypatch):
