@@ -217,3 +217,28 @@ def test_check_and_run_refuse_a_coupling_step_above_the_bound(tmp_path, capsys):
     # the boundary: the bound itself passes
     b = k.coupling_step_bound(cfg)[0]
     k.Config.model_validate({"simulation": {"step_s": b}})
+
+
+def test_drive_limits_are_recorded_and_their_time_reported(result):
+    """The winch's limits (issue: saturations are reported with how long they acted): the
+    length loop's speed reference is cut while k_L (target - L) / R exceeds the drum's
+    speed limit, recomputed here from the recorded free length; the drum then runs at that
+    limit; the voltage saturates only while the drum spins up."""
+    cfg, r = result
+    ds = r.dataset
+    _, _, winch = k.build(cfg)
+    target = cfg.tether.length_m + cfg.winch.payout_m
+    L = ds["free_length"].values
+    cut = winch.k_length * (target - L) / winch.drum_radius > winch.omega_max
+    np.testing.assert_array_equal(ds["winch_speed_limited"].values.astype(bool), cut)
+    assert cut.all()  # 20 m to pay out at 0.5 m/s: the whole 3 s
+    w = ds["winch_speed"].values
+    assert np.all(np.abs(w[cut][5:] - winch.omega_max) < 0.02 * winch.omega_max)
+    sat = ds["winch_voltage_saturated"].values.astype(bool)
+    assert sat[0] and not sat[5:].any()
+    active = r.summary["limit_active_s"]
+    t = ds["time"].values
+    assert active["winch_speed_limited"] == pytest.approx(t[-1] - t[0])
+    assert 0 < active["winch_voltage_saturated"] < 0.5
+    assert set(active) >= {"winch_current_limited", "thruster_current_limited_left"}
+    assert not ds["thruster_current_limited"].values.any()  # u = +-0.2: far from it

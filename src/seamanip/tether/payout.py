@@ -68,12 +68,12 @@ and remeshes between steps, in one of two ways:
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from seamanip.actuators.winch import Winch, WinchCommand, winch_power, winch_rhs
+from seamanip.actuators.winch import Winch, WinchCommand, winch_limits, winch_power, winch_rhs
 from seamanip.tether import kernels as kn
 from seamanip.tether.integrate import _f
 from seamanip.tether.lumped_mass import (
@@ -88,7 +88,7 @@ from seamanip.tether.lumped_mass import (
 Array = NDArray[np.float64]
 
 __all__ = ["SPLIT_AT", "MERGE_AT", "winch_model", "remesh_winch_end", "payout_dt",
-           "AttachedBody", "PayoutDivergedError", "PayoutRun", "simulate_payout"]
+           "AttachedBody", "LIMIT_NAMES", "PayoutDivergedError", "PayoutRun", "simulate_payout"]
 _BACKENDS = ("numba", "numpy")
 
 SPLIT_AT = 1.6
@@ -279,6 +279,12 @@ class PayoutRun:
     y, xw : ndarray
         Final tether and winch states.
     dt : float
+    body : ndarray (K, n_body), optional
+        States of the attached body.
+    limits : dict of ndarray (K,) bool
+        The winch drive's limits acting at each sample (``voltage_saturated``,
+        ``current_limited``, ``bridge_saturated``, ``speed_limited``:
+        :func:`~seamanip.actuators.winch.winch_limits`).
     """
 
     t: Array
@@ -297,6 +303,11 @@ class PayoutRun:
     xw: Array
     dt: float
     body: Array | None = None
+    limits: dict = field(default_factory=dict)
+
+
+#: The winch drive's limits recorded per sample in :attr:`PayoutRun.limits`.
+LIMIT_NAMES = ("voltage_saturated", "current_limited", "bridge_saturated", "speed_limited")
 
 
 def _tension0(nf: object) -> float:
@@ -434,6 +445,7 @@ def simulate_payout(model: TetherModel, winch: Winch, y0: ArrayLike, xw0: ArrayL
     out_Fb = np.zeros((K, 3))
     out_int = np.zeros(K)
     out_b = None if body is None else np.zeros((K, np.size(body.x0)))
+    out_lim = {k: np.zeros(K, dtype=bool) for k in LIMIT_NAMES}
     acc = {k: 0.0 for k in _ACC_KEYS}
     out_E = {k: np.zeros(K) for k in (*_ACC_KEYS, "E_drum", "E_tether")}
     events: list = []
@@ -449,6 +461,9 @@ def simulate_payout(model: TetherModel, winch: Winch, y0: ArrayLike, xw0: ArrayL
         out_nseg[k] = model.n_segments
         out_L[k], out_w[k] = xw[1], xw[0]
         out_Tt[k], out_Tb[k] = _tension0(nf), nf.tension[-1]
+        lim = winch_limits(winch, xw, command_fn(t), out_Tt[k])
+        for key in LIMIT_NAMES:
+            out_lim[key][k] = lim[key]
         if bookkeeping:
             for key in _ACC_KEYS:
                 out_E[key][k] = acc[key]
@@ -478,7 +493,8 @@ def simulate_payout(model: TetherModel, winch: Winch, y0: ArrayLike, xw0: ArrayL
         return PayoutRun(t_out[s].copy(), out_nodes[s].copy(), out_nseg[s].copy(),
                          out_L[s].copy(), out_w[s].copy(), out_Tt[s].copy(), out_Tb[s].copy(),
                          out_Fb[s].copy(), out_int[s].copy(), energy_t, list(events), model,
-                         y, xw, h_max, None if out_b is None else out_b[s].copy())
+                         y, xw, h_max, None if out_b is None else out_b[s].copy(),
+                         {k: v[s].copy() for k, v in out_lim.items()})
 
     def sampled(k: int) -> None:  # sample k recorded
         if on_sample is not None:

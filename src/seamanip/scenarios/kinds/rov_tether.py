@@ -395,8 +395,41 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         "vehicle_depth_change_m": float(pos[-1, 2] - pos[0, 2]),
         "time_step_s": float(runr.dt),
         "coupling_step_s": float(cfg.simulation.step_s or runr.dt),
+        "limit_active_s": limit_active_s(ds),
     }
     return RunResult(ds, summary, {}, complete=len(t) == n_out + 1)
+
+
+#: The winch drive's limits in the dataset and summary (:func:`~seamanip.actuators.winch.
+#: winch_limits`).
+_WINCH_LIMITS = {
+    "voltage_saturated": "the length loop asks for more than the bus voltage (clipped)",
+    "current_limited": "the drive's current-limit loop holds the armature current",
+    "bridge_saturated": "the armature voltage sits at the supply voltage",
+    "speed_limited": "the length loop's speed reference is cut at max_drum_speed_rad_s",
+}
+
+
+def limit_active_s(ds) -> dict[str, float]:  # noqa: ANN001
+    """How long each drive limit acted [s], sampled and held over each output interval.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The results (``winch_*`` and ``thruster_current_limited``).
+
+    Returns
+    -------
+    dict
+        ``winch_<limit>`` and ``thruster_current_limited_<thruster>`` -> seconds (a limit
+        acting at a sample counts until the next sample; at most the simulated time).
+    """
+    dt = np.diff(ds["time"].values)
+    out = {f"winch_{k}": float(ds[f"winch_{k}"].values[:-1] @ dt) for k in _WINCH_LIMITS}
+    lim = ds["thruster_current_limited"].values[:-1]
+    for j, name in enumerate(ds["thruster"].values.tolist()):
+        out[f"thruster_current_limited_{name}"] = float(lim[:, j] @ dt)
+    return out
 
 
 def _dataset(cfg: Config, vm: rv.RovModel, winch: Winch, runr):
@@ -408,6 +441,13 @@ def _dataset(cfg: Config, vm: rv.RovModel, winch: Winch, runr):
     M_T = np.cross(vm.rov.tether_point, F_T)
     rpy = frames.quat_to_rpy(X[:, 3:7])
     n_nodes = runr.nodes.shape[1]
+    u = np.array(cfg.control.u, dtype=float)
+    r_T = vm.rov.tether_point[None, :]
+    load = dict(zip(t.tolist(), runr.bottom_force, strict=True))
+    vo = rv.outputs(vm, t, X.T, lambda tt: rv.RovInputs(u=u, load_points=r_T,
+                                                        load_forces_ned=load[tt][None, :]))
+    limits = {f"winch_{k}": (runr.limits[k].astype(np.int8), "1",
+                             f"winch drive limit acting: {d}") for k, d in _WINCH_LIMITS.items()}
     return time_series_dataset(
         t,
         {
@@ -427,11 +467,19 @@ def _dataset(cfg: Config, vm: rv.RovModel, winch: Winch, runr):
                                  "force of the tether on the vehicle, NED", ("time", "axis")),
             "T_T": (np.concatenate([F_T, M_T], axis=1), "N | N m",
                     "paper 000 T_T = [-F_n; -r_T x F_n] in body FRD axes", ("time", "dof")),
+            "thrust": (vo["thrust"], "N", "thruster thrusts", ("time", "thruster")),
+            "motor_current": (vo["current"], "A", "thruster motor currents",
+                              ("time", "thruster")),
+            "thruster_current_limited": (vo["current_limited"].astype(np.int8), "1",
+                                         "thruster drive's current limit acting",
+                                         ("time", "thruster")),
+            **limits,
         },
         coords={"axis": (np.array(["x", "y", "z"]), "1", "component"),
                 "angle": (np.array(["roll", "pitch", "yaw"]), "1", "ZYX Euler angle"),
                 "node": (np.arange(n_nodes), "1", "node index from the winch"),
-                "dof": (np.array(list(rv.DOF_NAMES)), "1", "body DOF")},
+                "dof": (np.array(list(rv.DOF_NAMES)), "1", "body DOF"),
+                "thruster": (np.array([th.name for th in vm.rov.thrusters]), "1", "thruster")},
         attrs={"vehicle": vm.rov.name, "dt_s": runr.dt,
                "coupling_dt_s": float(cfg.simulation.step_s),
                "locked_dofs": ",".join(rv.DOF_NAMES[i] for i in vm.locked_dofs) or "none"},
