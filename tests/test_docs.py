@@ -14,7 +14,8 @@ documentation cannot drift from the code.
   kind). Expensive ones are at least checked: ``run``/``sweep``/``view``'s scenario files
   pass ``check``, their arguments parse, and a results directory they read was written by
   an earlier line; ``pip install`` names extras that exist; the test suite and the demo
-  exist. ``convert`` takes the user's own database files, so its arguments are parsed.
+  exist. ``convert`` runs on a database shipped in the repository; on the user's own files
+  (absent here) its arguments are parsed.
 
 Budget: the whole module stays under 60 s (scenario checks only import the kinds).
 """
@@ -207,7 +208,12 @@ def _run_command(argv: list[str], work: Path, made: set[Path], where: str, capsy
             rc, _, err = _cli(args, capsys)
             assert rc == 0, f"{where}: {shlex.join(argv)} -> {err.strip()}"
         return
-    if sub == "convert":  # the user's own database files: arguments parse (done above)
+    if sub == "convert":  # a shipped database is converted; the user's own files: parsed
+        if (work / parsed.input).is_file() or (ROOT / parsed.input).is_file():
+            src = work / parsed.input if (work / parsed.input).is_file() else ROOT / parsed.input
+            rc, _, err = _cli(["convert", str(src), *args[2:]], capsys)
+            assert rc == 0, f"{where}: {shlex.join(argv)} -> {err.strip()}"
+            assert (work / args[2]).is_file(), where
         return
     raise AssertionError(f"{where}: no rule for the command {shlex.join(argv)!r}")
 

@@ -62,7 +62,11 @@ SHORT_FIXTURE = {"assembly_bluerov2_arm": 2.0, "assembly_ship_platform": 3.0,
                  "assembly_paper000_case2": 5.0,
                  # regenerated after the refactor, shortened (intentional changes named in
                  # the commit: the fast multirate implementation, exact fixed steps)
-                 "rov_camera_stabilised": 5.0, "ship_arm_aiming": 6.0}
+                 "rov_camera_stabilised": 5.0, "ship_arm_aiming": 6.0,
+                 # the ship -> umbilical -> ROV chain (1-2x real time): 2 s past the 10 s
+                 # settling time, so that the summary is computed
+                 "ship_rov_deployed": 12.0, "ship_rov_lowering": 12.0,
+                 "ship_rov_operability": 12.0}
 
 #: summary keys that measure the machine, not the physics
 VOLATILE = ("wall_time", "real_time_factor", "cpu_time", "wall_s", "speed")

@@ -72,7 +72,7 @@ RUNS = {
                                   ("segments = 50", "segments = 10")),
     "ship_arm_aiming": _variant("ship_arm_aiming", ("duration_s = 60.0", "duration_s = 3.0"),
                                 ("lead_in_s = 400.0", "lead_in_s = 100.0")),
-    "ship_rov": _variant("chain/ship_rov_deployed", ("duration_s = 120.0", "duration_s = 1.5"),
+    "ship_rov": _variant("ship_rov_deployed", ("duration_s = 120.0", "duration_s = 1.5"),
                          ("settle_s = 10.0", "settle_s = 0.5"),
                          ("lead_in_s = 100.0", "lead_in_s = 40.0")),
     "ship_arm_depths": _variant("ship_arm_depths", ("lead_in_s = 400.0", "lead_in_s = 60.0"),

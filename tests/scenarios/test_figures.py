@@ -39,7 +39,7 @@ def datasets():
     return {
         "rov_vehicle": _short("rov_straight_run", {
             "vehicle.catalogue": "bluerov2_heavy", "vehicle.locked_dofs": [],
-            "control.u": [0.5, -0.5, -0.5, 0.5, 0.0, 0.0, 0.0, 0.0],
+            "control.thruster_signals": [0.5, -0.5, -0.5, 0.5, 0.0, 0.0, 0.0, 0.0],
             "environment.rho_kg_m3": 1000.0, "simulation.duration_s": 1.0}),
         "rov_tether_payout": _short("rov_tether_payout", {
             "tether.segments": 10, "simulation.duration_s": 0.4, "outputs.dt_s": 0.1}),

@@ -24,7 +24,7 @@ def test_scenario_files_validate(name):
     sc = load_scenario(ROOT / "scenarios" / name)
     cfg = sc.config
     assert cfg.kind == "rov_camera"
-    assert cfg.commands.u_pmp == (0.2, -0.2, 0.0)
+    assert cfg.control.thruster_signals == (0.2, -0.2, 0.0)
     assert cfg.commands.q_amplitude_rad[0] == pytest.approx(np.pi / 6)
     assert cfg.tether.enabled == (name == "rov_camera_pan_tether.toml")
 
@@ -33,8 +33,8 @@ def test_bad_values_are_rejected():
     from pydantic import ValidationError
 
     with pytest.raises(ValidationError) as e:
-        kind.Config(commands={"u_pmp": (1.5, 0.0, 0.0)})
-    assert e.value.errors()[0]["ctx"]["field"] == "u_pmp[0]"
+        kind.Config(control={"thruster_signals": (1.5, 0.0, 0.0)})
+    assert e.value.errors()[0]["ctx"]["field"] == "thruster_signals[0]"
     with pytest.raises(ValidationError) as e:
         kind.Config(simulation={"method": "multirate", "step_s": 0.05}, outputs={"dt_s": 0.1})
     ctx = e.value.errors()[0]["ctx"]

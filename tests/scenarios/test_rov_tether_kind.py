@@ -32,7 +32,7 @@ def test_file_defaults_are_the_issue_case():
     cfg = load_scenario(SCEN).config
     assert cfg.tether.length_m == 100.0 and cfg.winch.payout_m == 20.0
     assert cfg.initial.position_ned_m[2] == 50.0
-    assert tuple(cfg.control.u) == (0.2, -0.2, 0.0)
+    assert tuple(cfg.control.thruster_signals) == (0.2, -0.2, 0.0)
 
 
 def test_coupling_boundary_condition_and_wrench(result):
@@ -79,7 +79,8 @@ def test_validation_names_the_field():
 
     for kw, field in ((dict(initial=k.Initial(position_ned_m=(200.0, 0.0, 50.0))),
                        "initial.position_ned_m"),
-                      (dict(control=k.Control(u=(0.2, 0.2))), "control.u"),
+                      (dict(control=k.Control(thruster_signals=(0.2, 0.2))),
+                       "control.thruster_signals"),
                       (dict(winch=k.WinchSection(payout_m=-99.0)), "winch.payout_m")):
         with pytest.raises(ValidationError) as err:
             k.Config(**kw)
@@ -170,7 +171,7 @@ def test_coupling_step_bound_is_where_rk4_goes_unstable():
     assert what == "thruster motors" and 0.017 < bound < 0.019, (bound, what)
     vm, _, _ = k.build(heavy)
     x0 = rv.initial_state(vm, position=heavy.initial.position_ned_m)
-    body = k._body(vm, np.array(heavy.control.u), x0)
+    body = k._body(vm, np.array(heavy.control.thruster_signals), x0)
 
     def g(x):
         return body.rhs(0.0, x, np.zeros(3))

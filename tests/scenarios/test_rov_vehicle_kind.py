@@ -65,11 +65,13 @@ def test_quick_run_and_user_defined_vehicle():
 
 def test_invalid_command_is_rejected(tmp_path):
     bad = tmp_path / "bad.toml"
-    bad.write_text(SCEN.read_text().replace("u = [0.2, -0.2, 0.0]", "u = [0.2, -1.5, 0.0]"))
-    with pytest.raises(Exception, match=r"control\.u\[1\].*-1.5.*-1 <= u <= 1"):
+    bad.write_text(SCEN.read_text().replace("thruster_signals = [0.2, -0.2, 0.0]",
+                                            "thruster_signals = [0.2, -1.5, 0.0]"))
+    with pytest.raises(Exception,
+                       match=r"control\.thruster_signals\[1\].*-1.5.*-1 <= signal <= 1"):
         load_scenario(bad)
-    with pytest.raises(Exception, match="2 commands for 3 thrusters"):
-        k.Config(control=k.Control(u=(0.2, -0.2)))
+    with pytest.raises(Exception, match="2 signals for 3 thrusters"):
+        k.Config(control=k.Control(thruster_signals=(0.2, -0.2)))
 
 
 USER_VEHICLE = """
@@ -102,7 +104,7 @@ power_W = 200.0
 voltage_V = 24.0
 diameter_m = 0.1
 [control]
-u = [0.5, -0.5]
+thruster_signals = [0.5, -0.5]
 [simulation]
 duration_s = 20.0
 """
@@ -126,44 +128,45 @@ def test_user_defined_vehicle_from_toml(tmp_path):
         load_scenario(bad)
 
 
-BLUEROV2_FORWARD = """
-kind = "rov_vehicle"
-[vehicle]
-catalogue = "bluerov2_heavy"
-locked_dofs = []
-[initial]
-position_ned_m = [0.0, 0.0, 10.0]
-rpy_deg = [0.0, 0.0, 45.0]
-[control]
-u = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-[autopilot]
-enabled = true
-surge_force_N = 20.0
-[simulation]
-duration_s = 8.0
-method = "rk4"
-step_s = 0.0025
-"""
+BLUEROV2_FILE = SCEN.parent / "rov_bluerov2_forward.toml"
+BLUEROV2_FORWARD = BLUEROV2_FILE.read_text()
 
 
-def test_bluerov2_forward_under_the_heading_depth_autopilot(tmp_path):
-    """20 N forward on the free BlueROV2 Heavy: level (< 10 deg), heading held (< 2 deg).
+def test_bluerov2_forward_under_the_heading_depth_autopilot():
+    """The shipped BlueROV2 forward run (the user guide's example, 20 s, 20 N forward,
+    heading set-point 15 deg off the start): level (roll and trim < 10 deg over the whole
+    run) and on its heading (< 2 deg over the last 5 s) on the free vehicle.
 
-    The autopilot is the assembly kind's (control.autopilots.heading_depth_autopilot): its
-    heading and depth set-points default to the start; the same 8 thrusters' signals.
+    The autopilot is the assembly kind's (control.autopilots.heading_depth_autopilot); it
+    writes the same 8 thrusters' signals.
     """
-    f = tmp_path / "blue.toml"
-    f.write_text(BLUEROV2_FORWARD)
-    cfg = load_scenario(f).config
+    cfg = load_scenario(BLUEROV2_FILE).config
+    assert cfg.vehicle.catalogue == "bluerov2_heavy" and cfg.vehicle.locked_dofs == ()
     r = k.run(cfg, RunContext())
     s = r.summary
-    assert r.complete and s["final_surge_m_s"] > 0.15  # it goes forward
+    assert r.complete and s["simulated_time_s"] == pytest.approx(20.0)
+    assert s["final_surge_m_s"] > 0.15  # it goes forward
     assert s["max_abs_roll_deg"] < 10.0 and s["max_abs_pitch_deg"] < 10.0
     assert s["autopilot_heading_error_last_5s_deg"] < 2.0
     assert s["autopilot_depth_error_last_5s_m"] < 0.1
+    rpy_end = np.rad2deg(r.dataset["rpy"].values[-1])
+    assert abs(rpy_end[0]) < 10.0 and abs(rpy_end[1]) < 10.0
+    err = (rpy_end[2] - cfg.autopilot.heading_deg + 180.0) % 360.0 - 180.0
+    assert abs(err) < 2.0, rpy_end  # it turned from 30 to 45 deg and holds it
     u = r.dataset["thruster_signal"].values
     assert np.ptp(u, axis=0).max() > 0.01  # the autopilot wrote the signals
     assert np.all(np.abs(u) <= 1.0)
+
+
+def test_the_user_guide_example_is_the_shipped_bluerov2_file():
+    import re
+    import tomllib
+
+    guide = (SCEN.parents[1] / "docs" / "user_guide.md").read_text()
+    m = re.search(r"`scenarios/rov_bluerov2_forward\.toml` is this example:\n\n```toml\n"
+                  r"(.*?)\n```", guide, flags=re.S)
+    assert m, "the user guide no longer shows scenarios/rov_bluerov2_forward.toml"
+    assert tomllib.loads(m.group(1)) == tomllib.loads(BLUEROV2_FORWARD)
 
 
 def test_autopilot_needs_fixed_steps(tmp_path):

@@ -21,10 +21,10 @@ def _write(tmp_path, text):
 
 @pytest.mark.parametrize("text, field", [
     ("[crane]\ntip_m = [-10.0, 5.75, 0.5]\n", "crane.tip_m"),
-    ("[umbilical]\nlength_m = 70.0\n", "umbilical.length_m"),
+    ("[tether]\nlength_m = 70.0\n", "tether.length_m"),
     ("[winch.passive]\nstroke_m = 0.0\n", "winch.passive.stroke_m"),
     ("[phase]\ntype = 'lowering'\ninitial_length_m = 10.0\n", "phase.initial_length_m"),
-    ("[ship]\nlead_in_s = 20.0\n", "ship.lead_in_s"),  # shorter than the 30 s sea ramp
+    ("[sea]\nlead_in_s = 20.0\n", "sea.lead_in_s"),  # shorter than the 30 s sea ramp
 ])
 def test_bad_input_is_one_line_naming_the_field(tmp_path, text, field):
     with pytest.raises(ScenarioError) as e:
@@ -34,10 +34,10 @@ def test_bad_input_is_one_line_naming_the_field(tmp_path, text, field):
 
 
 def test_a_sea_the_database_cannot_represent_names_the_band():
-    cfg = ship_rov.Config.model_validate({"sea": {"hs_m": 2.0, "tp_s": 40.0}})
+    cfg = ship_rov.Config.model_validate({"sea": {"hs_m": 2.0, "peak_frequency_rad_s": 2 * np.pi / 40.0}})
     with pytest.raises(ScenarioInputError) as e:
         ship_rov.build(cfg)
-    assert e.value.field == "sea.tp_s"
+    assert e.value.field == "sea.peak_frequency_rad_s"
     assert "rad/s" in str(e.value) and "\n" not in str(e.value)
 
 

@@ -40,15 +40,8 @@ def _fields(model_cls, dotted: str):
     return f
 
 
-#: kinds not yet on the shared sections, with the renames they need (kept here so that the
-#: list is visible and shrinks; ship_rov arrived while the vocabulary was unified)
-PENDING = {"ship_rov": ("simulation.output_dt_s -> outputs.dt_s",
-                        "simulation.macro_step_s -> simulation.step_s",
-                        "vehicle.heading_deg -> initial.rpy_deg")}
-
-
 def test_every_kind_has_the_shared_simulation_and_outputs_sections():
-    for kind in sorted(set(KINDS) - set(PENDING)):
+    for kind in sorted(KINDS):
         cfg = kind_module(kind).Config
         assert _fields(cfg, "simulation.duration_s") is not None, kind
         assert _fields(cfg, "outputs.dt_s") is not None, kind
@@ -58,6 +51,50 @@ def test_every_kind_has_the_shared_simulation_and_outputs_sections():
         for old in ("simulation.output_dt_s", "simulation.macro_step_s",
                     "simulation.coupling_dt_s", "simulation.dt_s", "integration"):
             assert _fields(cfg, old) is None, (kind, old)
+        # no kind keeps a start attitude, density, tether or sea under another name
+        for old in ("vehicle.heading_deg", "initial.heading_deg", "initial.yaw_deg",
+                    "vehicle.rho_kg_m3", "rho_kg_m3", "umbilical", "tether.n_segments",
+                    "winch.position_ned_m", "sea.tp_s", "sea.significant_wave_height_m",
+                    "ship.lead_in_s", "ship.dt_s", "commands.u_pmp", "control.u"):
+            assert _fields(cfg, old) is None, (kind, old)
+
+
+def test_ship_rov_spells_density_attitude_tether_and_sea_as_the_other_kinds():
+    cfg = kind_module("ship_rov").Config
+    for key in ("environment.rho_kg_m3", "initial.rpy_deg", "tether.segments",
+                "tether.length_m", "sea.hs_m", "sea.peak_frequency_rad_s", "sea.lead_in_s",
+                "sea.heading_deg", "sea.seed", "sea.n_components", "simulation.step_s",
+                "control.thruster_signals"):
+        assert _fields(cfg, key) is not None, key
+    # the same unit and default as in the other kinds that have the key
+    ref = {"environment.rho_kg_m3": "rov_camera", "tether.segments": "rov_camera",
+           "initial.rpy_deg": "rov_camera", "sea.peak_frequency_rad_s": "ship_arm_aiming",
+           "sea.hs_m": "ship_arm_aiming", "sea.lead_in_s": "ship_arm_aiming"}
+    def unit(f):
+        return (f.json_schema_extra or {}).get("unit")
+
+    for key, other in ref.items():
+        assert unit(_fields(cfg, key)) == unit(_fields(kind_module(other).Config, key)), key
+
+
+def test_ship_rov_old_spellings_translate_to_the_new_ones():
+    """The deployed scenario as it was written before the vocabulary reached ship_rov,
+    translated by its RENAMED table, validates to the same config as the shipped file."""
+    from seamanip.scenarios.kinds import ship_rov
+
+    old = tomllib.loads((SCEN / "ship_rov_deployed.toml").read_text())
+    sea, sim = old["sea"], old["simulation"]
+    sea["tp_s"] = 2 * 3.141592653589793 / sea.pop("peak_frequency_rad_s")
+    old["ship"]["lead_in_s"] = sea.pop("lead_in_s")
+    old["ship"]["dt_s"] = old["ship"].pop("step_s")
+    old["umbilical"] = old.pop("tether")
+    old["vehicle"]["heading_deg"] = old.pop("initial")["rpy_deg"][2]
+    sim["macro_step_s"] = sim.pop("step_s")
+    sim["output_dt_s"] = old.pop("outputs")["dt_s"]
+    with pytest.raises(ScenarioError, match="renamed to"):
+        validate_table(old)
+    new = translate_renamed(old, ship_rov.RENAMED)
+    assert validate_table(new)[1] == load_scenario(SCEN / "ship_rov_deployed.toml").config
 
 
 @pytest.mark.parametrize("kind", ["rov_vehicle", "rov_tether_payout", "rov_camera",
@@ -82,6 +119,7 @@ def test_sensor_sections_share_their_keys():
 
 def test_wave_height_is_hs_m_in_every_kind():
     assert _fields(kind_module("ship_arm_aiming").Config, "sea.hs_m") is not None
+    assert _fields(kind_module("ship_rov").Config, "sea.hs_m") is not None
     from seamanip.scenarios.kinds import assembly, ship_arm_depths
 
     assert "hs_m" in ship_arm_depths.Case.model_fields
@@ -104,7 +142,7 @@ def _table_with(kind: str, old: str) -> dict:
              "ship_arm_aiming": "ship_arm_aiming.toml",
              "ship_arm_depths": "ship_arm_depths.toml",
              "assembly": "assembly_paper000_case2.toml",
-             "rov_camera": "rov_camera_pan.toml"}
+             "rov_camera": "rov_camera_pan.toml", "ship_rov": "ship_rov_deployed.toml"}
     t = tomllib.loads((SCEN / files[kind]).read_text())
     cur = t
     parts = old.split(".")
@@ -203,3 +241,81 @@ def test_depth_change_is_positive_deeper_where_a_name_says_depth():
         "tether_tension": (("time",), np.zeros(n)), "T_RMP_F": (("time", "a"), z),
         "T_RMP_M": (("time", "a"), z), "V_PMP": (("time", "a"), z)})
     assert case_summary(ds)["depth_change_m"] == 2.0
+
+
+#: kind -> dotted path of its thruster signals (the assembly kind: per vehicle body)
+THRUSTER_SIGNALS = {"rov_vehicle": "control.thruster_signals",
+                    "rov_tether_payout": "control.thruster_signals",
+                    "rov_camera": "control.thruster_signals",
+                    "rov_camera_stabilised": "control.thruster_signals",
+                    "ship_rov": "control.thruster_signals"}
+
+
+def test_the_thruster_signals_have_one_name_and_a_documented_convention():
+    from seamanip.scenarios.kinds import assembly
+
+    fields = {k: _fields(kind_module(k).Config, p) for k, p in THRUSTER_SIGNALS.items()}
+    fields["assembly"] = assembly.VehicleBody.model_fields["thruster_signals"]
+    for kind, f in fields.items():
+        assert f is not None, kind
+        assert (f.json_schema_extra or {}).get("unit") == "1", kind
+        d = f.description
+        # units and range, which element is which thruster, what positive means
+        for words in ("[-1, 1]", "[left, right, vertical]", "supply voltage",
+                      "handedness", "ahead along the thruster's direction", "[a, -a, 0]"):
+            assert words in d, (kind, words, d)
+    # every kind with a vehicle is listed (a new one must say how it names them)
+    vehicle_kinds = {k for k in KINDS if k not in ("oscillator", "ship_arm_aiming",
+                                                   "ship_arm_depths")}
+    assert vehicle_kinds == set(fields)
+    guide = (ROOT / "docs" / "user_guide.md").read_text()
+    assert "**Thruster signals.**" in guide and "handedness_i · u_i > 0" in guide
+
+
+@pytest.mark.parametrize("kind, old", [("rov_camera", "commands.u_pmp"),
+                                       ("rov_vehicle", "control.u"),
+                                       ("rov_tether_payout", "control.u"),
+                                       ("rov_camera_stabilised", "vehicle.surge_command")])
+def test_old_thruster_command_names_point_to_thruster_signals(kind, old):
+    assert kind_module(kind).RENAMED[old].new == "control.thruster_signals"
+
+
+def _body_force(rov, u, rho):
+    """Bollard force and moment on the hull of signals ``u`` (steady thrust at rest)."""
+    import numpy as np
+
+    from seamanip.actuators.thruster import thruster_steady_state
+
+    F, M = np.zeros(3), np.zeros(3)
+    for th, ui in zip(rov.thrusters, u, strict=True):
+        f = thruster_steady_state(th, float(ui), 0.0, rho)["thrust_N"] * np.asarray(th.direction)
+        F += f
+        M += np.cross(th.position, f)
+    return F, M
+
+
+def test_the_documented_sign_convention_is_what_the_thrusters_do():
+    """The user guide's table: paper000 [a, -a, 0] forward, vertical > 0 up; bluerov2_heavy
+    [0.5, -0.5, -0.5, 0.5, 0, 0, 0, 0] forward (body FRD: x forward, z down)."""
+    import numpy as np
+
+    from seamanip.vehicles import catalogue as cat
+
+    p = cat.paper000_rov()
+    assert [t.name for t in p.thrusters] == ["left", "right", "vertical"]
+    F, M = _body_force(p, [0.2, -0.2, 0.0], 1025.0)
+    assert F[0] > 1.0 and abs(F[1]) < 1e-9 and abs(M[2]) < 1e-6 * F[0]
+    F, _ = _body_force(p, [0.2, 0.2, 0.0], 1025.0)
+    assert abs(F[0]) < 0.5 * _body_force(p, [0.2, -0.2, 0.0], 1025.0)[0][0]  # turns instead
+    F, _ = _body_force(p, [0.0, 0.0, 0.3], 1025.0)
+    assert F[2] < -1.0  # up (FRD z is down)
+    b = cat.bluerov2_heavy()
+    assert [t.name for t in b.thrusters] == [
+        "front_right_horizontal", "front_left_horizontal", "rear_right_horizontal",
+        "rear_left_horizontal", "front_right_vertical", "front_left_vertical",
+        "rear_right_vertical", "rear_left_vertical"]
+    F, M = _body_force(b, [0.5, -0.5, -0.5, 0.5, 0, 0, 0, 0], 1000.0)
+    assert F[0] > 10.0 and abs(F[1]) < 1e-6 * F[0] and abs(F[2]) < 1e-9
+    assert np.allclose(b.command_for({"front_right_horizontal": 1, "front_left_horizontal": 1,
+                                      "rear_right_horizontal": -1, "rear_left_horizontal": -1},
+                                     0.5)[:4], [0.5, -0.5, -0.5, 0.5])

@@ -122,16 +122,17 @@ def test_tip_heave_std_through_the_chain_equals_frequency_domain():
     n = 200
     period = 2 * np.pi / ((w1 - w0) / n)
     cfg = ship_rov.Config.model_validate({
-        "sea": {"hs_m": 2.0, "tp_s": 8.0, "heading_deg": 135.0, "n_components": n,
+        "sea": {"hs_m": 2.0, "peak_frequency_rad_s": 2 * np.pi / 8.0, "heading_deg": 135.0,
+                "n_components": n, "lead_in_s": 250.0,
                 "jitter": False, "seed": 11},
-        "ship": {"lead_in_s": 250.0, "dt_s": 0.1},
+        "ship": {"step_s": 0.1},
         "simulation": {"duration_s": 2 * period + 1.0, "settle_s": 1.0}})
     b = ship_rov.build(cfg)
     plant = b["plant"]
     t = np.arange(0.0, 2 * period - 0.05, 0.1)
     z = np.array([plant.outputs(tt, b["x0"], {})["tip_position"][2] for tt in t])
     K, D = station_keeping_matrices(StationKeeping(), db)
-    model = build_cummins_model(db, dt=cfg.ship.dt_s, roll_damping_ratio=0.05,
+    model = build_cummins_model(db, dt=cfg.ship.step_s, roll_damping_ratio=0.05,
                                 stiffness_ext=K, damping_ext=D)
     fd = tip_response_std(db, CraneTip(tuple(cfg.crane.tip_m)), Jonswap(hs=2.0, tp=8.0),
                           np.deg2rad(135.0), damping_ext=model.damping_linear,

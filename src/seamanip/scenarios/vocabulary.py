@@ -11,8 +11,14 @@ key                        meaning
 ``initial.rpy_deg``        start attitude: ZYX roll, pitch, yaw [deg] (NED / FRD)
 ``vehicle.locked_dofs``    hull DOFs held at zero
 ``tether.segments``        number of lumped-mass segments of a tether
+``tether.length_m``        free length of a tether [m]
 ``tether.top_ned_m``       the tether's top (a fixed point or the winch), NED [m]
+``control.thruster_signals``  one signal per thruster in [-1, 1], the vehicle's thruster
+                           order (the assembly kind: ``thruster_signals`` of each vehicle
+                           in ``[[bodies]]``); sign convention below
 ``sea.hs_m``               significant wave height Hs [m]
+``sea.peak_frequency_rad_s``  JONSWAP peak frequency [rad s-1]
+``sea.lead_in_s``          ship time discarded before the analysed run [s]
 ``*depth_change_m``        change of depth over the run [m], positive = deeper
 ``simulation.duration_s``  simulated time [s]
 ``simulation.step_s``      integration (or macro / coupling) step [s]
@@ -22,6 +28,17 @@ key                        meaning
 ``outputs.figures``        write the PNG figures
 ``outputs.csv``            also export the time series as CSV (as ``seamanip run --csv``)
 =========================  ==================================================================
+
+Thruster signals (every vehicle, :mod:`seamanip.actuators.thruster`): ``u_i`` is the
+thruster's drive voltage as a fraction of its supply, ``u_i V_supply``, dimensionless in
+[-1, 1]; ``u_i > 0`` turns the motor positively (right-handed) about the thruster's
+``direction`` (body FRD), and the thruster pushes *along* its direction (ahead, its
+stronger quadrant) when ``handedness_i u_i > 0``. Paper 000's vehicle: ``[left, right,
+vertical]``, directions forward, forward, up, handedness +1, -1, +1 (counter-rotating
+pair): ``[a, -a, 0]`` pushes forward (paper 000's ``u_PMP = [0.2, -0.2, 0]``), a positive
+vertical signal pushes up. BlueROV2 Heavy: the order and table of
+:mod:`seamanip.vehicles.catalogue` (``front_right_horizontal``, ...); forward at half
+signal is ``[0.5, -0.5, -0.5, 0.5, 0, 0, 0, 0]``.
 
 A kind lists the keys it renamed in its module attribute ``RENAMED`` (old dotted path ->
 :class:`Renamed`); ``[]`` in a path stands for every table of an array of tables
@@ -42,7 +59,23 @@ from typing import Any
 from seamanip.scenarios.base import ScenarioModel
 from seamanip.scenarios.schema import TimeStep, param
 
-__all__ = ["Outputs", "Renamed", "check_renamed", "find_renamed", "translate_renamed"]
+__all__ = ["THRUSTER_SIGNALS", "THRUSTER_SIGNALS_PAPER000", "Outputs", "Renamed",
+           "check_renamed", "check_thruster_signals", "find_renamed", "translate_renamed"]
+
+#: Field description of ``thruster_signals`` for any catalogue vehicle.
+THRUSTER_SIGNALS = (
+    "one signal per thruster in [-1, 1], the vehicle's thruster order (paper000: [left, "
+    "right, vertical]; bluerov2_heavy: front_right, front_left, rear_right, rear_left "
+    "horizontal, then the same four vertical): the drive voltage over the supply voltage; "
+    "the thrust is ahead along the thruster's direction when handedness x signal > 0 "
+    "(paper000: [a, -a, 0] pushes forward, vertical > 0 up; bluerov2_heavy forward: "
+    "[a, -a, -a, a, 0, 0, 0, 0]; user guide, 'Thruster signals')")
+#: Field description of ``thruster_signals`` for paper 000's three-thruster vehicle.
+THRUSTER_SIGNALS_PAPER000 = (
+    "thruster signals [left, right, vertical] in [-1, 1]: the drive voltage over the "
+    "supply voltage; the thrust is ahead along the thruster's direction (forward, forward, "
+    "up) when handedness (+1, -1, +1) x signal > 0: [a, -a, 0] pushes forward, vertical > 0 "
+    "up (user guide, 'Thruster signals')")
 
 
 @dataclass(frozen=True)
@@ -86,6 +119,35 @@ class Outputs(ScenarioModel):
     figures: bool = param(True, description="write the PNG figures")
     csv: bool = param(False, description="also export the time series as CSV "
                       "(as seamanip run --csv)")
+
+
+def check_thruster_signals(values: Any, n: int | None = None,
+                           field: str = "control.thruster_signals") -> None:
+    """Refuse thruster signals outside [-1, 1] or of the wrong count (one-line errors).
+
+    Parameters
+    ----------
+    values : sequence of float
+        The signals.
+    n : int, optional
+        Number of thrusters of the vehicle (not checked if None).
+    field : str
+        Dotted path of the field, for the message.
+
+    Raises
+    ------
+    pydantic_core.PydanticCustomError
+        From a validator: naming ``field`` (or ``field[i]``), the value and the range.
+    """
+    from seamanip.scenarios.schema import scenario_error
+
+    if n is not None and len(values) != n:
+        raise scenario_error(f"{len(values)} signals for {n} thrusters",
+                             f"{n} values in [-1, 1] (one per thruster)", field, list(values))
+    for i, u in enumerate(values):
+        if abs(u) > 1.0:
+            raise scenario_error("thruster signal out of range", "-1 <= signal <= 1",
+                                 f"{field}[{i}]", u)
 
 
 def _split(path: str) -> list[str]:

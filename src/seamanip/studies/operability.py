@@ -1,7 +1,7 @@
 """Operability of the ship -> crane -> umbilical -> ROV chain from a ``ship_rov`` sweep.
 
 A sweep of the ``ship_rov`` kind over ``sea.hs_m``, ``sea.heading_deg`` and ``winch.mode``
-(``scenarios/chain/ship_rov_operability.toml``) stores per case the verdict against the
+(``scenarios/ship_rov_operability.toml``) stores per case the verdict against the
 scenario's ``[limits]`` (``operable`` and the four ``check_*`` values: tension below the
 safe working load, no slack at the end segments, excursion and camera error within their
 limits). This module reads the combined ``DIR/sweep.nc`` and gives

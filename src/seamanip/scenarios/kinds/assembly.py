@@ -53,7 +53,12 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
-from seamanip.scenarios.vocabulary import Outputs, Renamed
+from seamanip.scenarios.vocabulary import (
+    THRUSTER_SIGNALS,
+    Outputs,
+    Renamed,
+    check_thruster_signals,
+)
 
 _DOF = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
@@ -87,7 +92,8 @@ catalogue = "paper000"
 position_ned_m = [40.0, 0.0, 60.0]   # start position [m], NED (z = depth, down > 0)
 rpy_deg = [0.0, 0.0, 0.0]           # start attitude [deg]: ZYX roll, pitch, yaw
 locked_dofs = []                    # e.g. ["roll", "pitch"]: body velocity components held at 0
-thruster_signals = [0.0, 0.0, 0.0]  # held from the start, each in [-1, 1] (one per thruster)
+thruster_signals = [0.0, 0.0, 0.0]  # held from the start, in [-1, 1], the vehicle's thruster order
+                                    # (paper000: [left, right, vertical]; [a, -a, 0] = forward)
 
 # One chain on the body: catalogue 'paper000_platform', or DH rows ([[chains.dh]] with
 # a_m, alpha_deg, d_m, theta_deg, joint_type, mass_kg, com_m, inertia_kg_m2).
@@ -175,15 +181,12 @@ class VehicleBody(ScenarioModel):
     rpy_deg: Vec3 = param((0.0, 0.0, 0.0), unit="deg",
                           description="start attitude: ZYX roll, pitch, yaw (NED/FRD)")
     thruster_signals: tuple[FiniteFloat, ...] = param(
-        (), unit="1", description="thruster signals held from the start, each in [-1, 1] "
-        "(default zeros; a controller may write them)")
+        (), unit="1", description="held from the start (default zeros; a controller may "
+        "write them): " + THRUSTER_SIGNALS)
 
     @model_validator(mode="after")
     def _signals(self) -> VehicleBody:
-        for i, u in enumerate(self.thruster_signals):
-            if abs(u) > 1.0:
-                raise scenario_error("thruster signal out of range", "-1 <= u <= 1",
-                                     f"thruster_signals[{i}]", u)
+        check_thruster_signals(self.thruster_signals, field="thruster_signals")
         return self
 
 

@@ -33,7 +33,12 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
-from seamanip.scenarios.vocabulary import Outputs, Renamed
+from seamanip.scenarios.vocabulary import (
+    THRUSTER_SIGNALS_PAPER000,
+    Outputs,
+    Renamed,
+    check_thruster_signals,
+)
 from seamanip.sim.results import time_series_dataset
 
 _DOF = ("surge", "sway", "heave", "roll", "pitch", "yaw")
@@ -46,6 +51,7 @@ RENAMED = {
                                    lambda h: [0.0, 0.0, h]),
     "simulation.output_dt_s": Renamed("outputs.dt_s"),
     "simulation.macro_step_s": Renamed("simulation.step_s"),
+    "commands.u_pmp": Renamed("control.thruster_signals"),
 }
 
 
@@ -77,21 +83,23 @@ class Platform(ScenarioModel):
 
 
 class Commands(ScenarioModel):
-    """The paper's commands."""
+    """The paper's joint commands (its thruster signals: ``[control]``)."""
 
     q_amplitude_rad: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = param(
         (np.pi / 6, 0.0, 0.0), unit="rad", description="joint sine amplitudes")
     q_omega_rad_s: tuple[NonNegativeFloat, NonNegativeFloat, NonNegativeFloat] = param(
         (0.5, 0.0, 0.0), unit="rad s-1", description="joint sine frequencies")
-    u_pmp: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = param(
-        (0.2, -0.2, 0.0), unit="1", description="thruster signals [left, right, vertical]")
+
+
+class Control(ScenarioModel):
+    """The thruster signals, held constant (paper 000's ``u_PMP``)."""
+
+    thruster_signals: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = param(
+        (0.2, -0.2, 0.0), unit="1", description=THRUSTER_SIGNALS_PAPER000)
 
     @model_validator(mode="after")
-    def _u_range(self) -> Commands:
-        for i, u in enumerate(self.u_pmp):
-            if abs(u) > 1.0:
-                raise scenario_error("thruster signal out of range", "-1 <= u <= 1",
-                                     f"u_pmp[{i}]", u)
+    def _range(self) -> Control:
+        check_thruster_signals(self.thruster_signals, field="thruster_signals")
         return self
 
 
@@ -140,6 +148,7 @@ class Config(ScenarioModel):
     environment: Environment = Environment()
     platform: Platform = Platform()
     commands: Commands = Commands()
+    control: Control = Control()
     tether: Tether = Tether()
     initial: Initial = Initial()
     simulation: Simulation = Simulation()
@@ -224,7 +233,7 @@ def build(cfg: Config):
                           cfg.tether.length_m if tm is not None else None, locks,
                           friction=p.friction, winch=winch)
     c = cfg.commands
-    u = np.asarray(c.u_pmp, float)
+    u = np.asarray(cfg.control.thruster_signals, float)
     ref = rs.sine_joint_reference(c.q_amplitude_rad, c.q_omega_rad_s)
     commands = rs.Commands(ref, lambda t: u)
     _, qd0, _ = ref(0.0)
@@ -342,10 +351,8 @@ def case_summary(ds) -> dict:
         "TE_vertical_offset_range_m": float(np.ptp(rel[:, 1])),
         "max_abs_PMP_roll_rad": float(np.max(np.abs(H_pmp[:, 0]))),
         "max_abs_PMP_trim_rad": float(np.max(np.abs(H_pmp[:, 2]))),
-        # positive = deeper (P_PMP's Y is up); PMP_depth_change_m, its negative (the paper
-        # frame's Y change), is kept until the stored regression fixtures are renamed
+        # positive = deeper, as everywhere a name says depth (P_PMP's Y is up)
         "depth_change_m": float(P[0, 1] - P[-1, 1]),
-        "PMP_depth_change_m": float(P[-1, 1] - P[0, 1]),
         "max_abs_q1_tracking_error_rad": float(np.max(np.abs(q[:, 0]
                                                              - ds["q_cmd"].values[:, 0]))),
         "max_abs_q23_rad": float(np.max(np.abs(q[:, 1:]))),

@@ -5,7 +5,8 @@ platform + camera + 100 m lumped-mass tether) driving as in the paper's case 2, 
 two discrete controllers in the loop (:func:`seamanip.control.stabilise.simulate_rov_system`):
 
 * a heading + depth autopilot on the thrusters (:class:`seamanip.control.autopilots.Autopilot`,
-  10 Hz), whose open-loop surge thrust is that of the paper's ``u = [0.2, -0.2, 0]``: the
+  10 Hz), whose open-loop surge thrust is that of ``control.thruster_signals`` (the paper's
+  ``u = [0.2, -0.2, 0]``: the bollard thrust of each signal along the body x axis): the
   finless hull is directionally unstable (its Munk moment; see ``docs/control.md``) and a
   pilot would hold its heading; the tether still rolls, pitches and yaws the hull;
 * the camera stabiliser on the platform's joint motors
@@ -38,7 +39,12 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
-from seamanip.scenarios.vocabulary import Outputs, Renamed
+from seamanip.scenarios.vocabulary import (
+    THRUSTER_SIGNALS_PAPER000,
+    Outputs,
+    Renamed,
+    check_thruster_signals,
+)
 from seamanip.sim.results import time_series_dataset
 
 #: keys of earlier versions (:mod:`seamanip.scenarios.vocabulary`)
@@ -51,14 +57,26 @@ RENAMED = {
     "sensors.rate_noise_rad_s": Renamed(
         "sensors.rate_noise_deg_s", "the gyro's value in deg/s (and joint_rate_noise_rad_s "
         "for the joint rates)"),
+    "vehicle.surge_command": Renamed("control.thruster_signals",
+                                     "[surge_command, -surge_command, 0.0]",
+                                     lambda u: [u, -u, 0.0]),
 }
 
 
-class Vehicle(ScenarioModel):
-    """Paper 000's vehicle with the platform (re-balanced hull)."""
+class Control(ScenarioModel):
+    """Thruster signals, held from the start until the autopilot's first tick.
 
-    surge_command: FiniteFloat = param(0.2, unit="1", description="paper's u_l = -u_r: the "
-                                       "open-loop surge thrust is that of these signals")
+    Without the autopilot they are held all the run; with it, its open-loop surge force is
+    their thrust along the body x axis (bollard thrust of each signal).
+    """
+
+    thruster_signals: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = param(
+        (0.2, -0.2, 0.0), unit="1", description=THRUSTER_SIGNALS_PAPER000)
+
+    @model_validator(mode="after")
+    def _range(self) -> Control:
+        check_thruster_signals(self.thruster_signals, field="thruster_signals")
+        return self
 
 
 class Environment(ScenarioModel):
@@ -136,7 +154,7 @@ class Config(ScenarioModel):
 
     kind: Literal["rov_camera_stabilised"] = "rov_camera_stabilised"
     description: str = ""
-    vehicle: Vehicle = Vehicle()
+    control: Control = Control()
     environment: Environment = Environment()
     tether: Tether = Tether()
     initial: Initial = Initial()
@@ -164,9 +182,6 @@ class Config(ScenarioModel):
             raise scenario_error("output step not a multiple of the macro step",
                                  "outputs.dt_s = k * simulation.step_s", "outputs.dt_s",
                                  self.outputs.dt_s)
-        if abs(self.vehicle.surge_command) > 1.0:
-            raise scenario_error("thruster signal out of range", "-1 <= u <= 1",
-                                 "vehicle.surge_command", self.vehicle.surge_command)
         return self
 
 
@@ -193,10 +208,13 @@ def build(cfg: Config):
                                 tether_top=cfg.tether.top_ned_m, rho=cfg.environment.rho_kg_m3)
     x0 = rs.initial_state(system, cfg.initial.position_ned_m, np.deg2rad(cfg.initial.rpy_deg))
     rov = system.hull.rov
-    u = cfg.vehicle.surge_command
     rho = cfg.environment.rho_kg_m3
-    t_l = thruster_steady_state(rov.thrusters[0], u, 0.0, rho)["thrust_N"]
-    t_r = thruster_steady_state(rov.thrusters[1], -u, 0.0, rho)["thrust_N"]
+    # open-loop surge force: the bollard thrust of the held signals along body x
+    surge = 0.0
+    for th, u in zip(rov.thrusters, cfg.control.thruster_signals, strict=True):
+        if th.direction[0] != 0.0:
+            surge += float(th.direction[0]) * thruster_steady_state(th, u, 0.0,
+                                                                     rho)["thrust_N"]
     M = rov.M.diagonal()
     a, st = cfg.autopilot, cfg.stabiliser
 
@@ -209,7 +227,7 @@ def build(cfg: Config):
                               pid_from_poles(M[2], a.depth_omega_rad_s, 1.0, 10.0))]
             out.append(Autopilot(rov, rho, loops, ("surge", "heave", "yaw"),
                                  rate_hz=a.rate_hz, buoyancy_feedforward=False,
-                                 tau_bias={"surge": t_l + t_r}))
+                                 tau_bias={"surge": surge}))
         out.append(CameraStabiliser(system, rate_hz=st.rate_hz, kp=st.kp_V_rad,
                                     kd=st.kd_V_s_rad, mode=st.mode,
                                     target_point=st.target_ned_m if st.mode == "point"
@@ -304,6 +322,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             runs[case] = simulate_rov_system(
                 system, x0, controllers(case == "locked"), T, _sensors(cfg),
                 macro_step=s.step_s, dt_out=cfg.outputs.dt_s, seed=cfg.sensors.seed,
+                u0=np.asarray(cfg.control.thruster_signals, float),
                 progress=prog, should_stop=ctx.should_stop, on_checkpoint=checkpoint,
                 checkpoint_every_s=ctx.checkpoint_interval_s)
         except StepTooLargeError as e:

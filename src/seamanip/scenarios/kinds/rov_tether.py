@@ -45,8 +45,12 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
+from seamanip.scenarios.vocabulary import (
+    THRUSTER_SIGNALS_PAPER000,
+    Renamed,
+    check_thruster_signals,
+)
 from seamanip.scenarios.vocabulary import Outputs as _Outputs
-from seamanip.scenarios.vocabulary import Renamed
 from seamanip.sim.results import time_series_dataset
 from seamanip.tether.lumped_mass import LineProperties, TetherInputs, TetherModel
 from seamanip.tether.payout import AttachedBody, simulate_payout, winch_model
@@ -66,6 +70,7 @@ RENAMED = {
     "simulation.output_dt_s": Renamed("outputs.dt_s"),
     "simulation.coupling_dt_s": Renamed("simulation.step_s"),
     "simulation.locked_dofs": Renamed("vehicle.locked_dofs"),
+    "control.u": Renamed("control.thruster_signals"),
 }
 
 
@@ -112,10 +117,10 @@ class Initial(ScenarioModel):
 
 
 class Control(ScenarioModel):
-    """Thruster commands (constant)."""
+    """Thruster signals (constant)."""
 
-    u: tuple[FiniteFloat, ...] = param((0.2, -0.2, 0.0), unit="1",
-                                       description="[left, right, vertical] in [-1, 1]")
+    thruster_signals: tuple[FiniteFloat, ...] = param(
+        (0.2, -0.2, 0.0), unit="1", description=THRUSTER_SIGNALS_PAPER000)
 
 
 class Simulation(ScenarioModel):
@@ -166,13 +171,7 @@ class Config(ScenarioModel):
 
     @model_validator(mode="after")
     def _check(self) -> Config:
-        if len(self.control.u) != 3:
-            raise scenario_error("need 3 commands", "[left, right, vertical]", "control.u",
-                                 list(self.control.u))
-        for j, u in enumerate(self.control.u):
-            if abs(u) > 1:
-                raise scenario_error("command out of range", "-1 <= u <= 1",
-                                     f"control.u[{j}]", u)
+        check_thruster_signals(self.control.thruster_signals, 3)
         if self.tether.segments < 2:
             raise scenario_error("too few segments", ">= 2", "tether.segments",
                                  self.tether.segments)
@@ -267,7 +266,7 @@ def coupling_step_bound(cfg: Config) -> tuple[float, str, float]:
                           np.array([0.0, target, 0.0]), (0, 2), lambda i: "winch drum")
     x0 = rv.initial_state(vm, position=cfg.initial.position_ned_m,
                           rpy=np.deg2rad(cfg.initial.rpy_deg))
-    body = _body(vm, np.array(cfg.control.u, dtype=float), x0)
+    body = _body(vm, np.array(cfg.control.thruster_signals, dtype=float), x0)
     motors = rv.state_layout(vm)["omega_motor"].start
     vehicle = rk4_step_bound(lambda x: body.rhs(0.0, x, np.zeros(3)), x0, range(x0.size),
                              lambda i: "thruster motors" if i >= motors else "vehicle hull")
@@ -330,7 +329,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
         (``T_T``). Summary: peak and final tensions, final length, vehicle travel.
     """
     vm, tm, winch = build(cfg)
-    u = np.array(cfg.control.u, dtype=float)
+    u = np.array(cfg.control.thruster_signals, dtype=float)
     ini = cfg.initial
     x0 = rv.initial_state(vm, position=ini.position_ned_m, rpy=np.deg2rad(ini.rpy_deg))
     body = _body(vm, u, x0)

@@ -34,7 +34,12 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
-from seamanip.scenarios.vocabulary import Outputs, Renamed
+from seamanip.scenarios.vocabulary import (
+    THRUSTER_SIGNALS,
+    Outputs,
+    Renamed,
+    check_thruster_signals,
+)
 from seamanip.sim.results import time_series_dataset
 from seamanip.vehicles import catalogue as cat
 from seamanip.vehicles import rov as rv
@@ -49,6 +54,7 @@ RENAMED = {
     "initial.yaw_deg": Renamed("initial.rpy_deg", "[0.0, 0.0, yaw_deg]"),
     "vehicle.rho_kg_m3": Renamed("environment.rho_kg_m3"),
     "rho_kg_m3": Renamed("environment.rho_kg_m3"),
+    "control.u": Renamed("control.thruster_signals"),
 }
 
 
@@ -140,11 +146,10 @@ class Initial(ScenarioModel):
 
 
 class Control(ScenarioModel):
-    """Constant thruster commands."""
+    """Constant thruster signals."""
 
-    u: tuple[FiniteFloat, ...] = param(
-        (0.2, -0.2, 0.0), unit="1",
-        description="command per thruster in [-1, 1] (paper000: [left, right, vertical])")
+    thruster_signals: tuple[FiniteFloat, ...] = param(
+        (0.2, -0.2, 0.0), unit="1", description=THRUSTER_SIGNALS)
 
 
 class AutopilotSection(ScenarioModel):
@@ -152,8 +157,8 @@ class AutopilotSection(ScenarioModel):
 
     :func:`seamanip.control.autopilots.heading_depth_autopilot`: depth and heading loops
     (and roll / pitch held level on a vehicle with six or more thrusters, e.g. the
-    BlueROV2 Heavy) write every thruster's signal; ``control.u`` is then only the signal
-    held until the first tick.
+    BlueROV2 Heavy) write every thruster's signal; ``control.thruster_signals`` are then
+    only the signals held until the first tick.
     """
 
     enabled: bool = param(False, description="hold heading and depth")
@@ -202,14 +207,7 @@ class Config(ScenarioModel):
 
     @model_validator(mode="after")
     def _consistent(self) -> Config:
-        n_thr = self.vehicle.n_thrusters()
-        if len(self.control.u) != n_thr:
-            raise scenario_error(f"{len(self.control.u)} commands for {n_thr} thrusters",
-                                 f"{n_thr} values in [-1, 1]", "control.u", list(self.control.u))
-        for j, u in enumerate(self.control.u):
-            if abs(u) > 1.0:
-                raise scenario_error("command out of range", "-1 <= u <= 1",
-                                     f"control.u[{j}]", u)
+        check_thruster_signals(self.control.thruster_signals, self.vehicle.n_thrusters())
         if len(self.initial.nu) != 6:
             raise scenario_error("need 6 values", "[u, v, w, p, q, r]", "initial.nu",
                                  list(self.initial.nu))
@@ -385,7 +383,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     """
     model = build_model(cfg)
     s, ini = cfg.simulation, cfg.initial
-    inputs = rv.RovInputs(u=np.array(cfg.control.u, dtype=float))
+    inputs = rv.RovInputs(u=np.array(cfg.control.thruster_signals, dtype=float))
     x = rv.initial_state(model, position=ini.position_ned_m, rpy=np.deg2rad(ini.rpy_deg),
                          nu=ini.nu)
     duration = min(s.duration_s, 10.0) if ctx.quick else s.duration_s

@@ -54,6 +54,12 @@ from seamanip.scenarios.schema import (
     param,
     scenario_error,
 )
+from seamanip.scenarios.vocabulary import (
+    THRUSTER_SIGNALS_PAPER000,
+    Outputs,
+    Renamed,
+    check_thruster_signals,
+)
 
 Vec3 = tuple[FiniteFloat, FiniteFloat, FiniteFloat]
 
@@ -61,13 +67,36 @@ Vec3 = tuple[FiniteFloat, FiniteFloat, FiniteFloat]
 #: minimum breaking load estimated as EA x 2.4 %, the elongation at break of aramid fibre).
 SWL_DEFAULT_N = 4000.0
 
+#: Water density of the shipped ship database [kg m-3] (``HydroDatabase.rho``).
+SHIP_DATABASE_RHO = 1025.0
+
+#: Keys of earlier versions: an error naming the new key
+#: (:mod:`seamanip.scenarios.vocabulary`).
+RENAMED = {
+    "simulation.output_dt_s": Renamed("outputs.dt_s"),
+    "simulation.macro_step_s": Renamed("simulation.step_s"),
+    "vehicle.heading_deg": Renamed("initial.rpy_deg", "[0.0, 0.0, heading_deg]",
+                                   lambda h: [0.0, 0.0, h]),
+    "sea.tp_s": Renamed("sea.peak_frequency_rad_s", "2 pi / tp_s",
+                        lambda tp: 2.0 * np.pi / tp),
+    "ship.lead_in_s": Renamed("sea.lead_in_s"),
+    "ship.dt_s": Renamed("ship.step_s"),
+    "umbilical.length_m": Renamed("tether.length_m"),
+    "umbilical.segments": Renamed("tether.segments"),
+    "umbilical": Renamed("tether"),
+    "rho_kg_m3": Renamed("environment.rho_kg_m3"),
+    "vehicle.rho_kg_m3": Renamed("environment.rho_kg_m3"),
+}
+
 
 class Sea(ScenarioModel):
     """The sea state (JONSWAP), the same components on the ship and the umbilical."""
 
     hs_m: NonNegativeFloat = param(2.0, unit="m", description="significant wave height "
                                    "(0: calm sea, still surface)")
-    tp_s: PositiveFloat = param(8.0, unit="s", description="peak period")
+    peak_frequency_rad_s: PositiveFloat = param(
+        2.0 * np.pi / 8.0, unit="rad s-1", description="JONSWAP peak frequency (default: "
+        "Tp = 8 s)")
     gamma: PositiveFloat = param(3.3, unit="1", description="JONSWAP peak enhancement")
     heading_deg: Literal[0.0, 45.0, 90.0, 135.0, 180.0] = param(
         135.0, unit="degree", description="direction the waves travel, counter-clockwise "
@@ -79,17 +108,27 @@ class Sea(ScenarioModel):
                          "repeat); false: a uniform grid, repeating every 2 pi / d omega")
     depth_m: Literal[750.0] = param(750.0, unit="m", description="water depth (the shipped "
                                     "750 m database)")
+    # FiniteFloat, not PositiveFloat: pydantic keeps one bound of a kind, and the type's
+    # Gt(0) would override the field's gt=30
+    lead_in_s: FiniteFloat = param(100.0, unit="s", description="ship time discarded "
+                                   "before the chain starts (> the 30 s ramp)", gt=30.0)
+
+    @property
+    def tp_s(self) -> float:
+        """Peak period 2 pi / ``peak_frequency_rad_s`` [s].
+
+        Returns
+        -------
+        float
+        """
+        return float(2.0 * np.pi / self.peak_frequency_rad_s)
 
 
 class Ship(ScenarioModel):
     """Paper 001's ship: Cummins motions with station keeping, computed up front."""
 
     held: bool = param(False, description="hold the ship still (the tip at rest)")
-    dt_s: TimeStep = param(0.05, unit="s", description="Cummins step")
-    # FiniteFloat, not PositiveFloat: pydantic keeps one bound of a kind, and the type's
-    # Gt(0) would override the field's gt=30
-    lead_in_s: FiniteFloat = param(100.0, unit="s", description="ship time discarded "
-                                     "before the chain starts (> the 30 s ramp)", gt=30.0)
+    step_s: TimeStep = param(0.05, unit="s", description="Cummins step (computed up front)")
     roll_damping_ratio: NonNegativeFloat = param(0.05, unit="1",
                                                  description="added linear roll damping")
     station_keeping_periods_s: tuple[PositiveFloat, PositiveFloat, PositiveFloat] = param(
@@ -111,11 +150,32 @@ class Crane(ScenarioModel):
         return self
 
 
-class Umbilical(ScenarioModel):
-    """The lumped-mass umbilical (the default 15 mm line of :mod:`seamanip.tether`)."""
+class Tether(ScenarioModel):
+    """The lumped-mass umbilical (the default 15 mm line of :mod:`seamanip.tether`).
+
+    Its top is the crane tip (``crane.tip_m``), so the section has no ``top_ned_m``.
+    """
 
     length_m: PositiveFloat = param(100.0, unit="m", description="free length (deployed)")
-    segments: PositiveInt = param(20, unit="1", description="segments", ge=2)
+    segments: PositiveInt = param(20, unit="1", description="number of lumped-mass "
+                                  "segments", ge=2)
+
+
+class Environment(ScenarioModel):
+    """The water."""
+
+    rho_kg_m3: PositiveFloat = param(
+        SHIP_DATABASE_RHO, unit="kg m-3", description="water density of the umbilical and "
+        "the vehicle (paper 000's vehicle is trimmed for it); the ship's shipped database "
+        "is computed at 1025, so a moving ship needs 1025")
+
+
+class Initial(ScenarioModel):
+    """The vehicle's start attitude (its start position is ``vehicle.*offset_from_tip_m``)."""
+
+    rpy_deg: Vec3 = param((0.0, 0.0, 90.0), unit="deg", description="start attitude, ZYX "
+                          "roll, pitch, yaw (NED / FRD); the yaw is the heading the autopilot "
+                          "holds")
 
 
 class Compensator(ScenarioModel):
@@ -168,7 +228,18 @@ class Vehicle(ScenarioModel):
     lowering_offset_from_tip_m: Vec3 = param(
         (0.0, 8.0, 15.0), unit="m", description="lowering: start relative to the tip, NED "
         "(just below the surface)")
-    heading_deg: FiniteFloat = param(90.0, unit="degree", description="heading (NED)")
+
+
+class Control(ScenarioModel):
+    """Thruster signals held from the start (until the autopilot's first tick, if on)."""
+
+    thruster_signals: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = param(
+        (0.0, 0.0, 0.0), unit="1", description=THRUSTER_SIGNALS_PAPER000)
+
+    @model_validator(mode="after")
+    def _range(self) -> Control:
+        check_thruster_signals(self.thruster_signals, field="thruster_signals")
+        return self
 
 
 class Autopilot(ScenarioModel):
@@ -209,8 +280,8 @@ class Simulation(ScenarioModel):
     """The run loop."""
 
     duration_s: Duration = param(60.0, unit="s", description="simulated time")
-    output_dt_s: TimeStep = param(0.1, unit="s", description="output sampling")
-    macro_step_s: TimeStep = param(0.01, unit="s", description="macro step")
+    step_s: TimeStep = param(0.01, unit="s", description="macro step (the umbilical is "
+                             "sub-cycled inside it)")
     settle_s: NonNegativeFloat = param(10.0, unit="s",
                                        description="start transient left out of the summary")
     implementation: Literal["fast", "reference"] = param("fast", description="same scheme")
@@ -224,46 +295,56 @@ class Config(ScenarioModel):
     sea: Sea = Sea()
     ship: Ship = Ship()
     crane: Crane = Crane()
-    umbilical: Umbilical = Umbilical()
+    environment: Environment = Environment()
+    tether: Tether = Tether()
     winch: WinchCfg = WinchCfg()
     phase: Phase = Phase()
     vehicle: Vehicle = Vehicle()
+    initial: Initial = Initial()
+    control: Control = Control()
     autopilot: Autopilot = Autopilot()
     camera: Camera = Camera()
     limits: Limits = Limits()
     simulation: Simulation = Simulation()
+    outputs: Outputs = Outputs()
 
     @model_validator(mode="after")
     def _consistent(self) -> Config:
         s = self.simulation
-        n = s.output_dt_s / s.macro_step_s
-        if abs(n - round(n)) > 1e-9 * n:
+        n = self.outputs.dt_s / s.step_s
+        if abs(n - round(n)) > 1e-9 * n or round(n) < 1:
             raise scenario_error("output step not a multiple of the macro step",
-                                 "output_dt_s = k * macro_step_s", "simulation.output_dt_s",
-                                 s.output_dt_s)
+                                 "outputs.dt_s = k * simulation.step_s", "outputs.dt_s",
+                                 self.outputs.dt_s)
+        moving_ship = self.sea.hs_m > 0.0 and not self.ship.held
+        if moving_ship and self.environment.rho_kg_m3 != SHIP_DATABASE_RHO:
+            raise scenario_error("the ship's shipped database is computed for sea water of "
+                                 f"{SHIP_DATABASE_RHO:g} kg m-3",
+                                 f"{SHIP_DATABASE_RHO:g} (or ship.held = true, or hs_m = 0)",
+                                 "environment.rho_kg_m3", self.environment.rho_kg_m3)
         rates = [("autopilot.rate_hz", self.autopilot.rate_hz),
                  ("camera.rate_hz", self.camera.rate_hz),
                  ("winch.active.rate_hz", self.winch.active.rate_hz)]
         for name, r in rates:
-            k = 1.0 / (r * s.macro_step_s)
+            k = 1.0 / (r * s.step_s)
             if abs(k - round(k)) > 1e-9 * k or round(k) < 1:
-                raise scenario_error("rate not an integer fraction of 1/macro_step",
-                                     f"1/(k * {s.macro_step_s:g} s)", name, r)
+                raise scenario_error("rate not an integer fraction of 1/simulation.step_s",
+                                     f"1/(k * {s.step_s:g} s)", name, r)
         if s.settle_s >= s.duration_s:
             raise scenario_error("the settling time leaves nothing to judge",
                                  "settle_s < duration_s", "simulation.settle_s", s.settle_s)
         lowering = self.phase.type == "lowering"
         off = np.asarray(self.vehicle.lowering_offset_from_tip_m if lowering
                          else self.vehicle.offset_from_tip_m, float)
-        L0 = self.phase.initial_length_m if lowering else self.umbilical.length_m
+        L0 = self.phase.initial_length_m if lowering else self.tether.length_m
         d = float(np.linalg.norm(off))
         if L0 <= d:
-            field = "phase.initial_length_m" if lowering else "umbilical.length_m"
+            field = "phase.initial_length_m" if lowering else "tether.length_m"
             raise scenario_error(f"the umbilical is shorter than the tip-to-vehicle distance "
                                  f"{d:.2f} m", f"> {d:.2f} m (or move the vehicle)", field, L0)
-        if lowering and self.phase.initial_length_m >= self.umbilical.length_m:
+        if lowering and self.phase.initial_length_m >= self.tether.length_m:
             raise scenario_error("lowering starts longer than the final length",
-                                 f"< umbilical.length_m = {self.umbilical.length_m}",
+                                 f"< tether.length_m = {self.tether.length_m}",
                                  "phase.initial_length_m", self.phase.initial_length_m)
         if self.crane.tip_m[2] - 0 >= 0:  # pragma: no cover - Crane validates
             raise scenario_error("crane tip below the waterline", "z < 0", "crane.tip_m",
@@ -324,7 +405,13 @@ def build(cfg: Config):  # noqa: ANN201
         try:
             check_sea_coverage(db, spec)
         except ValueError as e:
-            raise ScenarioInputError(str(e), "sea.tp_s", value=sea.tp_s) from None
+            raise ScenarioInputError(str(e), "sea.peak_frequency_rad_s",
+                                     value=sea.peak_frequency_rad_s) from None
+        rho = cfg.environment.rho_kg_m3
+        if not cfg.ship.held and float(db.rho) != rho:  # pragma: no cover - Config checks
+            raise ScenarioInputError(f"the ship database is computed at {db.rho:g} kg m-3",
+                                     "environment.rho_kg_m3", value=rho,
+                                     allowed=f"{db.rho:g}")
         w = np.asarray(db.excitation_omega, float)
         w_lo, w_hi = float(np.min(w[w > 0])), float(np.max(w))
         comps = synthesise(spec, int(sea.n_components), w_lo, w_hi,
@@ -332,7 +419,7 @@ def build(cfg: Config):  # noqa: ANN201
                            seed=int(sea.seed), jitter=sea.jitter)
         Tsk = cfg.ship.station_keeping_periods_s
         top_s, field, ship_ds = ship_tip_record(
-            db, comps, tip, s.duration_s, lead_in=cfg.ship.lead_in_s, dt=cfg.ship.dt_s,
+            db, comps, tip, s.duration_s, lead_in=sea.lead_in_s, dt=cfg.ship.step_s,
             roll_damping_ratio=cfg.ship.roll_damping_ratio,
             station_keeping=StationKeeping(period_surge=Tsk[0], period_sway=Tsk[1],
                                            period_yaw=Tsk[2]))
@@ -346,34 +433,35 @@ def build(cfg: Config):  # noqa: ANN201
     p0 = top.state(0.0)[0]
     station = tip0 + off  # relative to the tip at rest; the vehicle starts there
     start = station
-    L_final = cfg.umbilical.length_m
+    L_final = cfg.tether.length_m
     L0 = cfg.phase.initial_length_m if lowering else L_final
-    rho = 1025.0
+    rho = cfg.environment.rho_kg_m3
     rmp = paper000_rmp()
     veh = rs.paper000_vehicle_with_rmp(rmp, rho=rho)
     hull = rv.RovModel(veh, rv.Environment(rho=rho))
-    tm = tl.TetherModel(n_segments=int(cfg.umbilical.segments), length=L0, rho_water=rho)
+    tm = tl.TetherModel(n_segments=int(cfg.tether.segments), length=L0, rho_water=rho)
     mode = cfg.winch.mode
     winch_input = mode == "active" or lowering
     wcmd = WinchCommand("speed", 0.0) if winch_input else None
     camera = cfg.camera.enabled
     ctrl = None if camera else rs.JointController()
     system = rs.ROVSystem(hull, rmp, ctrl, tm, p0, L0, (), winch=Winch(), winch_command=wcmd)
-    yaw = np.deg2rad(cfg.vehicle.heading_deg)
+    rpy0 = np.deg2rad(np.asarray(cfg.initial.rpy_deg, float))
+    yaw = float(rpy0[2])
+    R0 = fr.rpy_to_matrix(rpy0)
     try:
-        x_rov = rs.initial_state(system, start, (0.0, 0.0, yaw))
+        x_rov = rs.initial_state(system, start, rpy0)
     except RuntimeError as e:
         raise ScenarioInputError(f"no static shape of the umbilical between the tip and the "
                                  f"vehicle ({e}); change the length or the vehicle offset",
-                                 "umbilical.length_m", value=L0) from None
+                                 "tether.length_m", value=L0) from None
     zero = np.zeros(3)
     q_ref = None if camera else (lambda t: (zero, zero, zero))
     phc = None
     if mode == "passive":
         import dataclasses
 
-        base = rs._tether_inputs(system, x_rov[system.layout.pos],
-                                 fr.rpy_to_matrix((0.0, 0.0, yaw)), np.zeros(6), x=x_rov)
+        base = rs._tether_inputs(system, x_rov[system.layout.pos], R0, np.zeros(6), x=x_rov)
         # the static pull with the line in air above the still surface (dry nodes)
         calm = WaveField.regular(0.0, 0.8, depth=sea.depth_m)
         el = tl.end_loads(tm, x_rov[system.layout.tether], tl.TetherInputs(
@@ -388,9 +476,9 @@ def build(cfg: Config):  # noqa: ANN201
         # the line's top hangs from the rod at mid-stroke: the static shape from there
         system = dataclasses.replace(system, tether_top=p0 + np.array([0.0, 0.0,
                                                                         0.5 * c.stroke_m]))
-        x_rov = rs.initial_state(system, start, (0.0, 0.0, yaw))
+        x_rov = rs.initial_state(system, start, rpy0)
     plant = ShipRovChain(system, top, waves=field, compensator=phc, winch_input=winch_input,
-                         q_ref=q_ref, u0=np.zeros(len(veh.thrusters)),
+                         q_ref=q_ref, u0=np.asarray(cfg.control.thruster_signals, float),
                          implementation=s.implementation, x_ref=x_rov)
     x0 = plant.initial_state(x_rov)
     controllers, sensors = [], []
@@ -431,8 +519,7 @@ def build(cfg: Config):  # noqa: ANN201
         # the pilot trims for the umbilical's static pull on the vehicle (feed-forward of
         # its wrench at the start, body axes); the integrators take the rest
         Lr = system.layout
-        base = rs._tether_inputs(system, x_rov[Lr.pos], fr.rpy_to_matrix((0.0, 0.0, yaw)),
-                                 np.zeros(6), x=x_rov)
+        base = rs._tether_inputs(system, x_rov[Lr.pos], R0, np.zeros(6), x=x_rov)
         calm = WaveField.regular(0.0, 0.8, depth=sea.depth_m)
         F = tl.end_loads(tm, x_rov[Lr.tether], tl.TetherInputs(
             base.top_pos, base.top_vel, base.bottom_pos, base.bottom_vel, base.current,
@@ -538,7 +625,7 @@ def _dataset(cfg: Config, b: dict, r) -> object:  # noqa: ANN001
         np.minimum.at(lmin, idx, lg[:, 6])
     d = pos - b["station_at"](t)
     exc = np.linalg.norm(d, axis=1)
-    yaw0 = np.deg2rad(cfg.vehicle.heading_deg)
+    yaw0 = np.deg2rad(cfg.initial.rpy_deg[2])
     across_dir = np.array([-np.sin(yaw0), np.cos(yaw0), 0.0])  # starboard of the heading
     across = d @ across_dir
     held = np.linalg.norm(d - across[:, None] * across_dir, axis=1)
@@ -722,19 +809,19 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
 
     w0 = time.perf_counter()
     r = run_loop(b["plant"], b["x0"], s.duration_s, ctx, to_dataset,
-                 step_field="simulation.macro_step_s", step_value=s.macro_step_s,
-                 dt_out=s.output_dt_s, method="fixed", step=s.macro_step_s,
+                 step_field="simulation.step_s", step_value=s.step_s,
+                 dt_out=cfg.outputs.dt_s, method="fixed", step=s.step_s,
                  controllers=b["controllers"], sensors=b["sensors"], record_outputs=False)
     wall = time.perf_counter() - w0
     ds = to_dataset(r)
     summary = {"simulated_time_s": float(r.t[-1]), "wall_time_s": wall,
-               "build_time_s": w_build,
+               "build_wall_time_s": w_build,
                "real_time_factor": float(r.t[-1] / wall) if wall > 0 else None,
                "winch_mode": cfg.winch.mode, "phase": cfg.phase.type,
                "hs_m": cfg.sea.hs_m, "heading_deg": cfg.sea.heading_deg,
                "safe_working_load_N": cfg.limits.safe_working_load_N,
                "input_saturation_s": {k: float(v) for k, v in r.saturation_s.items()}}
-    if r.t[-1] > s.settle_s + s.output_dt_s:
+    if r.t[-1] > s.settle_s + cfg.outputs.dt_s:
         summary.update(chain_summary(ds, cfg.limits, s.settle_s))
     # figures are drawn by the scenario layer from plot(dataset) when wanted (not in sweeps)
     return RunResult(ds, summary, complete=r.complete)
