@@ -167,3 +167,45 @@ def test_missing_database_names_the_case(tmp_path):
     cfg = kind.Config.model_validate(_table(**{"cases0.database": "nowhere.nc"}))
     with pytest.raises(FileNotFoundError, match=r"cases\[shallow\].database"):
         kind.run(cfg, RunContext(scenario_path=tmp_path / "x.toml"))
+
+
+@pytest.mark.parametrize("case0, words", [
+    ({"depth_m": 100.0}, ["cases[0].depth_m", "paper001_ship_h100m.nc", "no such file"]),
+    ({"depth_m": 100.0, "database": "paper001_ship_h50m.nc"},
+     ["cases[0].depth_m", "computed for 50 m of water", "got 100.0"]),
+    ({"database": "nowhere.nc"}, ["cases[0].database", "nowhere.nc", "no such file"]),
+])
+def test_check_refuses_what_run_would_a_missing_or_mismatched_database(tmp_path, case0,
+                                                                       words):
+    """Issue 13 finding 3: ``check`` passed a 100 m case and ``run`` then exited 2."""
+    import contextlib
+    import io
+
+    import tomli_w
+
+    from seamanip.cli import main
+
+    t = _table()
+    t["cases"][0].pop("database", None)
+    t["cases"][0].update(case0)
+    f = tmp_path / "d.toml"
+    f.write_text(tomli_w.dumps(t))
+    for cmd in ("check", "run"):
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            rc = main([cmd, str(f), "--out", str(tmp_path / "r")] if cmd == "run"
+                      else [cmd, str(f)])
+        assert rc == 2 and err.getvalue().count("\n") == 1, err.getvalue()
+        for w in words:
+            assert w in err.getvalue(), (cmd, w, err.getvalue())
+    assert not (tmp_path / "r").exists()
+
+
+def test_check_refuses_an_aiming_sea_without_a_database(tmp_path):
+
+    text = (SCENARIO.parent / "ship_arm_aiming.toml").read_text()
+    assert "depth_m = 50.0" in text
+    f = tmp_path / "a.toml"
+    f.write_text(text.replace("depth_m = 50.0", "depth_m = 100.0"))
+    with pytest.raises(ScenarioError, match=r"sea\.depth_m.*no shipped database"):
+        load_scenario(f)

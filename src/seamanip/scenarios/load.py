@@ -873,6 +873,18 @@ def validate_table(
     from seamanip.scenarios.limits import check_consistency
 
     check_consistency(cfg, file, prefix)
+    check_inputs = getattr(module, "check_inputs", None)
+    if check_inputs is not None:  # files the run would read (databases, ...)
+        from seamanip.scenarios.base import ScenarioInputError
+
+        try:
+            check_inputs(cfg, Path(file) if file is not None else None)
+        except ScenarioInputError as e:
+            value = e.value if e.value is not ScenarioInputError.NO_VALUE else \
+                ScenarioError.NO_VALUE
+            raise ScenarioError(str(e.message), file=file,
+                                field=".".join(p for p in (prefix, e.field or "") if p)
+                                or None, value=value, allowed=e.allowed) from None
     return module, cfg
 
 

@@ -392,6 +392,42 @@ def summarise(cfg: Config, runs: dict) -> dict:
     return summ
 
 
+def check_inputs(cfg: Config, scenario_path: object = None) -> None:
+    """The sea's database file exists (``seamanip check`` runs this, as ``run`` would).
+
+    Parameters
+    ----------
+    cfg : Config
+        The validated scenario.
+    scenario_path : Path, optional
+        The scenario file (unused: ``sea.database_dir`` is taken as written).
+
+    Raises
+    ------
+    ScenarioInputError
+        Naming ``sea.depth_m`` (shipped databases) or ``sea.database_dir``.
+    """
+    from pathlib import Path
+
+    from seamanip.scenarios.base import ScenarioInputError
+    from seamanip.ship.bem import database_filename, shipped_database_path
+
+    sea = cfg.sea
+    if not sea.database_dir:
+        try:
+            shipped_database_path(sea.depth_m)
+        except FileNotFoundError as e:
+            raise ScenarioInputError(str(e), "sea.depth_m", value=sea.depth_m,
+                                     allowed="50, 750 or 3000 (shipped), or "
+                                     "sea.database_dir") from None
+        return
+    p = Path(sea.database_dir).expanduser() / database_filename(sea.depth_m)
+    if not p.is_file():
+        raise ScenarioInputError(f"no database {p.name} in {sea.database_dir}",
+                                 "sea.database_dir", value=sea.database_dir,
+                                 allowed=f"a directory holding {p.name}")
+
+
 def run(cfg: Config, ctx: RunContext) -> RunResult:
     """Ship motion, then the three runs.
 

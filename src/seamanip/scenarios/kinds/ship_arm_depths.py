@@ -25,6 +25,7 @@ analysed window and everything else stay the same.
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 from typing import Literal
 
@@ -285,6 +286,59 @@ def resolve_database(case: Case, scenario_path: Path | None) -> Path:
     raise FileNotFoundError(
         f"cases[{case.name}].database = {name!r}: no such file (tried {tried}); build it with "
         f"`python -m seamanip.ship.bem build --depth {case.depth_m:g} --out DIR`")
+
+
+def check_inputs(cfg: Config, scenario_path: Path | None) -> None:
+    """Every case's database file exists (``seamanip check`` runs this, as ``run`` would).
+
+    Parameters
+    ----------
+    cfg : Config
+        The validated scenario.
+    scenario_path : Path, optional
+        The scenario file (relative database names are looked up next to it first).
+
+    Raises
+    ------
+    ScenarioInputError
+        Naming ``cases[i].database`` (or ``cases[i].depth_m`` for the default file name),
+        the places tried and how to build the database.
+    """
+    from seamanip.scenarios.base import ScenarioInputError
+
+    for i, c in enumerate(cfg.cases):
+        try:
+            p = resolve_database(c, scenario_path)
+        except FileNotFoundError as e:
+            field = f"cases[{i}].database" if c.database else f"cases[{i}].depth_m"
+            raise ScenarioInputError(str(e), field, value=c.database or c.depth_m,
+                                     allowed="a depth with a shipped database (50, 750, "
+                                     "3000 m) or an existing database file") from None
+        h = _database_depth(p)
+        if h is not None and not np.isclose(h, c.depth_m, rtol=1e-9):
+            raise ScenarioInputError(
+                f"the database {p.name} is computed for {h:g} m of water, the case says "
+                f"{c.depth_m:g} m", f"cases[{i}].depth_m", value=c.depth_m,
+                allowed=f"{h:g} (or a database computed for {c.depth_m:g} m)")
+
+
+def _database_depth(path: Path) -> float | None:
+    """The water depth a netCDF database was computed for (its attribute), else None."""
+    st = path.stat()
+    return _database_depth_cached(str(path.resolve()), st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=64)
+def _database_depth_cached(path: str, mtime_ns: int, size: int) -> float | None:
+    # keyed by modification time and size: a sweep validates every case with the same files
+    try:
+        import h5py
+
+        with h5py.File(path, "r") as f:
+            v = f.attrs.get("water_depth_m")
+            return float(np.ravel(v)[0]) if v is not None else None
+    except (OSError, ValueError, IndexError):  # not HDF5 (the run reports it) or no attr
+        return None
 
 
 def run(cfg: Config, ctx: RunContext) -> RunResult:
