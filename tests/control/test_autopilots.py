@@ -161,3 +161,24 @@ def test_allocation_scaling_and_redistribution():
     assert Bp[5, 2] == pytest.approx(pr.kq0 * pr.D / pr.kt0)  # direction -z, h = +1
     with pytest.raises(ValueError, match="rank"):
         Allocator(Bp, ("surge", "sway", "yaw"), -np.ones(3), np.ones(3))
+
+
+def test_allocation_scale_and_thruster_command_equal_numpy_bit_for_bit():
+    # the per-sample scalar code of Allocator and ThrusterMap against the numpy expressions
+    # they replace (np.where / np.min, np.interp on the reversed rows, np.clip)
+    model = paper000_autopilot_model()
+    tm = ThrusterMap.from_vehicle(model.rov, 1025.0)
+    alloc = Allocator(effective_allocation_matrix(model.rov), ("surge", "heave", "yaw"),
+                      tm.f_min, tm.f_max)
+    rng = np.random.default_rng(6)
+    for _ in range(300):
+        f = rng.normal(0.0, 1.5, tm.f_min.size) * np.maximum(-tm.f_min, tm.f_max)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = np.where(f > alloc.f_max, alloc.f_max / f,
+                         np.where(f < alloc.f_min, alloc.f_min / f, 1.0))
+        assert alloc._scale(f) == float(np.min(r))
+        want = np.empty_like(f)
+        for i, row in enumerate(tm.thrust):
+            want[i] = (np.interp(f[i], row, tm.u) if row[-1] >= row[0]
+                       else np.interp(f[i], row[::-1], tm.u[::-1]))
+        assert np.array_equal(tm.command(f), np.clip(want, -1.0, 1.0))

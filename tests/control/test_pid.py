@@ -150,3 +150,18 @@ def test_bad_parameters():
         PID(PIDGains(kp=1.0), 0.1, anti_windup="magic")
     with pytest.raises(ValueError, match="tf"):
         PIDGains(kp=1.0, tf=-1.0)
+
+
+def test_scalar_wrap_and_sign_equal_numpy_bit_for_bit():
+    # PID's per-sample error wrap and clamping sign are float code; they must give
+    # wrap_angle's and np.sign's values exactly (closed-loop fixtures depend on the last bit)
+    from seamanip.control.pid import _sign, wrap_angle
+
+    rng = np.random.default_rng(4)
+    a = np.concatenate([rng.uniform(-50, 50, 2000), [np.pi, -np.pi, 0.0, -0.0, 3 * np.pi,
+                                                     1e-300, 2 * np.pi, -2 * np.pi]])
+    pid = PID(PIDGains(kp=1.0), 0.1, wrap=True)
+    got = np.array([pid._err(float(x)) for x in a])
+    assert np.array_equal(got, wrap_angle(a))
+    s = np.concatenate([a, [np.nan, np.inf, -np.inf]])
+    assert np.array_equal(np.array([_sign(float(x)) for x in s]), np.sign(s), equal_nan=True)

@@ -53,7 +53,7 @@ from numpy.typing import ArrayLike, NDArray
 from seamanip import frames
 from seamanip.actuators.thruster import thruster_steady_state
 from seamanip.control.interface import Plant
-from seamanip.control.pid import PID, PIDGains, wrap_angle
+from seamanip.control.pid import PID, PIDGains
 from seamanip.vehicles import rov as rv
 
 Array = NDArray[np.float64]
@@ -92,6 +92,18 @@ class ThrusterMap:
 
     u: Array
     thrust: Array
+
+    def __post_init__(self) -> None:
+        # per thruster the (thrust, u) table in ascending thrust, contiguous: what
+        # np.interp needs, built once instead of at every command
+        u = np.asarray(self.u, float)
+        tables = []
+        for row in np.asarray(self.thrust, float):
+            if row[-1] >= row[0]:
+                tables.append((np.ascontiguousarray(row), u))
+            else:
+                tables.append((np.ascontiguousarray(row[::-1]), np.ascontiguousarray(u[::-1])))
+        object.__setattr__(self, "_tables", tuple(tables))
 
     @classmethod
     def from_vehicle(cls, rov: rv.ROV, rho: float, n_grid: int = 161) -> ThrusterMap:
@@ -145,11 +157,8 @@ class ThrusterMap:
         """
         f = np.asarray(f, float)
         out = np.empty_like(f)
-        for i, row in enumerate(self.thrust):
-            if row[-1] >= row[0]:
-                out[i] = np.interp(f[i], row, self.u)
-            else:
-                out[i] = np.interp(f[i], row[::-1], self.u[::-1])
+        for i, (xp, fp) in enumerate(self._tables):  # type: ignore[attr-defined]
+            out[i] = np.interp(f[i], xp, fp)
         return np.clip(out, -1.0, 1.0)
 
     def thrust_of(self, u: ArrayLike) -> Array:
@@ -252,6 +261,9 @@ class Allocator:
                              "independently (rank-deficient allocation rows).")
         object.__setattr__(self, "_Bc", Bc)
         object.__setattr__(self, "_P", np.linalg.pinv(Bc))
+        object.__setattr__(self, "_limits", tuple(zip(np.asarray(self.f_min, float).tolist(),
+                                                      np.asarray(self.f_max, float).tolist(),
+                                                      strict=True)))
 
     @property
     def Bc(self) -> Array:
@@ -277,10 +289,13 @@ class Allocator:
         return np.array(lo), np.array(hi)
 
     def _scale(self, f: Array) -> float:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r = np.where(f > self.f_max, self.f_max / f, np.where(f < self.f_min,
-                                                                   self.f_min / f, 1.0))
-        return float(np.min(r))
+        # min over the thrusters of f_max / f above the limit, f_min / f below it, else 1
+        a = 1.0
+        for fi, (lo, hi) in zip(f.tolist(), self._limits, strict=True):  # type: ignore[attr-defined]
+            r = hi / fi if fi > hi else lo / fi if fi < lo else 1.0
+            if r < a:
+                a = r
+        return a
 
     def allocate(self, tau: ArrayLike) -> AllocationResult:
         """Thrusts for the demanded generalised forces ``tau`` (order of ``dofs``).
@@ -419,7 +434,8 @@ class ReferenceModel:
             Smoothed reference, its rate and acceleration.
         """
         w = self.omega
-        e = float(wrap_angle(r - self.x)) if self.wrap else r - self.x
+        # wrap_angle on a float (the same operations, without the array round trip)
+        e = (float(r - self.x) + np.pi) % (2.0 * np.pi) - np.pi if self.wrap else r - self.x
         a = w * w * e - 2.0 * w * self.v
         out = (self.x, self.v, a)
         z = self._Phi @ np.array([0.0, self.v, e])  # in error coordinates around x
@@ -544,6 +560,9 @@ class Autopilot:
                                       wrap=lp.axis == "heading")
             if lp.ref_omega is not None:
                 self._refs[lp.axis] = ReferenceModel(lp.ref_omega, dt, lp.axis == "heading")
+        self._idx = np.array([DOF[d] for d in self.dofs], dtype=np.intp)
+        self._loop_table = [(lp, self._pids[lp.axis], self._refs.get(lp.axis),
+                             _AXES.index(lp.axis)) for lp in self.loops]
 
     def reset(self) -> None:
         """Reset all PIDs; the first sample initialises them bumplessly (zero output)."""
@@ -554,9 +573,14 @@ class Autopilot:
     def _restoring(self, R: Array) -> Array:
         rov = self.rov
         W, B = rov.mass * self.g, self.rho * self.g * rov.volume
-        down = R[2]
-        return np.concatenate([(W - B) * down,
-                               W * np.cross(rov.r_g, down) - B * np.cross(rov.r_b, down)])
+        d0, d1, d2 = R[2].tolist()
+        g0, g1, g2 = np.asarray(rov.r_g, float).tolist()
+        b0, b1, b2 = np.asarray(rov.r_b, float).tolist()
+        # (W - B) down and W r_g x down - B r_b x down, written out (np.cross's operations)
+        return np.array([(W - B) * d0, (W - B) * d1, (W - B) * d2,
+                         W * (g1 * d2 - g2 * d1) - B * (b1 * d2 - b2 * d1),
+                         W * (g2 * d0 - g0 * d2) - B * (b2 * d0 - b0 * d2),
+                         W * (g0 * d1 - g1 * d0) - B * (b0 * d1 - b1 * d0)])
 
     def step(self, t: float, measurements: Mapping[str, Array]) -> dict[str, Array]:
         """One autopilot sample.
@@ -578,7 +602,10 @@ class Autopilot:
         p = np.asarray(measurements["position_ned"], float)
         rpy = np.asarray(measurements["rpy"], float)
         R = frames.rpy_to_matrix(rpy)
-        idx = [DOF[d] for d in self.dofs]
+        idx = self._idx
+        # per loop: (axis, PID, reference model or None, index in the NED force (0..2) or
+        # in the moment (3..5), measurement)
+        y = p.tolist() + rpy.tolist()
         if not getattr(self, "_started", False):
             # set-point weighting relative to the start: I0 = Kp (1 - b) y0, so that the
             # proportional term is Kp (b (r - y0) - (y - y0)) (translation invariant)
@@ -594,21 +621,18 @@ class Autopilot:
             self._started = True
         mom = np.zeros(3)
         v_ned = np.zeros(3)
-        refs = {}
-        for lp in self.loops:
-            pid = self._pids[lp.axis]
+        refs = []
+        for lp, pid, ref, k in self._loop_table:
             r = lp.r(t)
             uff = 0.0
-            if lp.axis in self._refs:
-                r, v_d, a_d = self._refs[lp.axis].step(r)
+            if ref is not None:
+                r, v_d, a_d = ref.step(r)
                 uff = lp.gains.kd * v_d + (lp.mass or 0.0) * a_d
-            refs[lp.axis] = r
-            if lp.axis in ("north", "east", "down"):
-                k = ("north", "east", "down").index(lp.axis)
-                v_ned[k] = pid.output(r, p[k], uff)
+            refs.append(r)
+            if k < 3:
+                v_ned[k] = pid.output(r, y[k], uff)
             else:
-                k = {"roll": 0, "pitch": 1, "heading": 2}[lp.axis]
-                mom[k] = pid.output(r, rpy[k], uff)
+                mom[k - 3] = pid.output(r, y[k], uff)
         f_ned = v_ned
         tau6 = np.concatenate([R.T @ f_ned, mom])
         ff = -self._restoring(R) if self.buoyancy_feedforward else np.zeros(6)
@@ -620,19 +644,17 @@ class Autopilot:
         ach6 = np.zeros(6)
         ach6[idx] = res.tau - ff[idx]
         f_ach_ned = R @ ach6[:3]
-        for lp in self.loops:
-            pid = self._pids[lp.axis]
-            if lp.axis in ("north", "east", "down"):
-                k = ("north", "east", "down").index(lp.axis)
+        for _, pid, _, k in self._loop_table:
+            if not res.saturated:
+                pid.update(None)
+            elif k < 3:
                 # a NED axis no controlled DOF reaches (e.g. sway) keeps its own saturation
-                pid.update(f_ach_ned[k] if res.saturated else None)
+                pid.update(f_ach_ned[k])
             else:
-                k = {"roll": 3, "pitch": 4, "heading": 5}[lp.axis]
-                pid.update(ach6[k] if res.saturated else None)
+                pid.update(ach6[k])
         u = self.thruster_map.command(res.f)  # type: ignore[union-attr]
         return {"u": u, "tau_demand": tau_c, "tau_achieved": res.tau,
-                "allocation_scale": np.array([res.scale]),
-                "reference": np.array([refs[lp.axis] for lp in self.loops])}
+                "allocation_scale": np.array([res.scale]), "reference": np.array(refs)}
 
 
 # --------------------------------------------------------------------------- plants

@@ -367,12 +367,12 @@ class WinchSpeedController:
             ``winch_speed`` (1,) [rad/s], ``length_ref`` (1,) [m], ``speed_cut`` (1,).
         """
         L_ref, v_pay = self.length_reference(t)
-        v = float(np.asarray(m[self.ahc.signal]).reshape(-1)[0]) if self.compensate else 0.0
-        L = float(np.asarray(m["winch_length"]).reshape(-1)[0])
+        v = float(np.ravel(m[self.ahc.signal])[0]) if self.compensate else 0.0
+        L = float(np.ravel(m["winch_length"])[0])
         # ahc_drum_speed's law with the payout's feed-forward added before the limit
         w_raw = (v_pay - v - self.ahc.length_gain * (L - L_ref)) / self.winch.drum_radius
         lim = _omega_lim(self.ahc, self.winch)
-        wc = float(np.clip(w_raw, -lim, lim))
+        wc = min(max(w_raw, -lim), lim)  # np.clip of a float, without its overhead
         cut = wc != w_raw
         return {"winch_speed": np.array([wc]), "length_ref": np.array([L_ref]),
                 "speed_cut": np.array([float(cut)])}

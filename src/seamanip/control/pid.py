@@ -70,6 +70,11 @@ def wrap_angle(a: float | Array) -> float | Array:
     return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
 
 
+def _sign(x: float) -> float:
+    """``np.sign`` of a float (NaN for NaN)."""
+    return 1.0 if x > 0.0 else -1.0 if x < 0.0 else 0.0 if x == 0.0 else float("nan")
+
+
 @dataclass(frozen=True)
 class PIDGains:
     """Parallel-form gains ``u = Kp e + Ki int e + Kd de/dt``.
@@ -189,7 +194,9 @@ class PID:
         return max(self.dt, 1.0)
 
     def _err(self, a: float) -> float:
-        return float(wrap_angle(a)) if self.wrap else float(a)
+        # scalar wrap_angle: Python's float % is numpy's remainder (fmod, then the sign of
+        # the divisor), so the result is the same to the bit, without the array round trip
+        return (float(a) + np.pi) % (2.0 * np.pi) - np.pi if self.wrap else float(a)
 
     def _p_term(self, r: float, y: float) -> float:
         """Proportional term ``Kp (b r - y)`` (``Kp wrap(r - y)`` for angles)."""
@@ -260,10 +267,11 @@ class PID:
             self._yd_prev = yd
         dy = self._err(yd - self._yd_prev) if self.wrap else yd - self._yd_prev
         D = (g.tf * self.D - g.kd * dy) / (g.tf + h) if (g.tf + h) > 0 else 0.0
-        inc = g.ki * h * {"forward": 0.0, "backward": e,
-                          "tustin": 0.5 * (e + self._e_prev)}[self.integral_rule]
+        rule = self.integral_rule
+        inc = g.ki * h * (0.0 if rule == "forward" else e if rule == "backward"
+                          else 0.5 * (e + self._e_prev))
         v = p + self.I + inc + D + u_ff
-        u = float(np.clip(v, self.u_min, self.u_max))
+        u = float(min(max(v, self.u_min), self.u_max))  # np.clip on a scalar, cheaper
         self._pending = (e, yd, D, inc, v, u)
         return u
 
@@ -281,9 +289,9 @@ class PID:
         if u_applied is not None:
             u = float(u_applied)
         g, h = self.gains, self.dt
-        rule_inc = {"forward": g.ki * h * e, "backward": inc, "tustin": inc}[self.integral_rule]
+        rule_inc = g.ki * h * e if self.integral_rule == "forward" else inc
         windup = u != v
-        if self.anti_windup == "clamping" and windup and np.sign(e * g.ki) == np.sign(v - u):
+        if self.anti_windup == "clamping" and windup and _sign(e * g.ki) == _sign(v - u):
             rule_inc = 0.0
         self.I += rule_inc
         if self.anti_windup == "back_calculation" and windup:
