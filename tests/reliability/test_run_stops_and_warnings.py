@@ -97,6 +97,40 @@ def test_blow_up_in_the_run_loop_stops_saves_and_names_time_block_and_field(tmp_
     assert not (tmp_path / "o").exists()
 
 
+def test_physical_sanity_check_stops_the_run_like_a_blow_up(tmp_path, monkeypatch):
+    """A system's ``check_state`` (run at every output sample) fails while the state is
+    still finite (x grows as e^t past a 1 m travel at t = ln 10 = 2.30 s): the same one
+    line naming the time and what is wrong, and the samples before kept."""
+    from seamanip.scenarios.kinds._common import run_loop
+    from seamanip.sim.results import read_netcdf, time_series_dataset
+    from seamanip.sim.system import Block, FunctionSystem
+
+    class Growing(FunctionSystem):
+        def check_state(self, t, x):
+            return "spring extension beyond its 1 m travel" if abs(x[0]) > 1.0 else None
+
+    system = Growing(lambda t, x, u: np.array([x[0]]), 1,
+                     blocks=(Block("spring", 1, "m", "extension"),))
+
+    def run(cfg, ctx):
+        return run_loop(system, [0.1], 5.0, ctx,
+                        lambda r: time_series_dataset(r.t, {"x": (r.x[:, 0], "m", "x")}),
+                        step_field="simulation.step_s", step_value=cfg.simulation.step_s,
+                        dt_out=0.01, method="fixed", step=cfg.simulation.step_s)
+
+    monkeypatch.setattr(oscillator, "run", run)
+    f = tmp_path / "s.toml"
+    f.write_text('kind = "oscillator"\n[simulation]\nduration_s = 5.0\nstep_s = 0.01\n')
+    rc, so, se = call(["run", str(f), "--out", str(tmp_path / "o"), "--quiet"])
+    assert rc == 2 and se.count("\n") == 1 and "Traceback" not in se, se
+    for part in ("diverged at t = 2.31 s", "spring extension beyond its 1 m travel",
+                 "simulation.step_s", "o.partial"):
+        assert part in se, (part, se)
+    ds = read_netcdf(tmp_path / "o.partial" / "results.nc")
+    assert ds["x"].values.max() <= 1.0 and ds["time"].values[-1] == pytest.approx(2.30)
+    np.testing.assert_allclose(ds["x"].values, 0.1 * np.exp(ds["time"].values), rtol=1e-8)
+
+
 def test_static_tether_solve_failure_is_one_line_naming_EA_N(tmp_path):
     """Issue finding 3: EA_N = 1e11 (the static solve does not converge) used to be an
     internal error with a traceback."""
