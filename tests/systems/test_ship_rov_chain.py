@@ -155,3 +155,32 @@ def test_compensator_scalar_rhs_equals_the_vectorised_one():
         ref = phc_rhs(phc, [s, sd], az, T)
         got = phc_rhs_scalar(phc, float(s), float(sd), float(az), float(T))
         assert np.allclose(got, ref, rtol=1e-12, atol=1e-9)
+
+
+def test_sampled_wave_kinematics_stay_close_to_every_stage():
+    """The umbilical's waves sampled per macro step vs the Airy sum at every stage."""
+    from seamanip.systems import rov_system as rs
+    from seamanip.tether.splash_zone import WaveField
+
+    T = 1.0
+    top = _heaving_top(T)
+    s = __import__("dataclasses").replace(
+        rs.paper000_system(tether=True, lock_roll_trim=False, winch=True),
+        tether_top=top.state(0.0)[0])
+    x0 = rs.initial_state(s, (0.0, 40.0, 60.0), (0.0, 0.0, np.pi / 2))
+    waves = WaveField.regular(1.5, 0.9, direction_ned=0.3, depth=750.0)
+    out = {}
+    for name, w, kin in (("sampled", waves, "sampled"), ("every", waves, "every_stage"),
+                         ("still", None, "sampled")):
+        ch = ShipRovChain(s, top, waves=w, q_ref=lambda t: (np.zeros(3),) * 3,
+                          u0=np.zeros(3), x_ref=x0, wave_kinematics=kin)
+        r = simulate(ch, ch.initial_state(x0), T, dt_out=0.1, method="fixed", step=0.01,
+                     u0={"u": np.zeros(3)}, record_outputs=False)
+        out[name] = (r.x[:, s.layout.tether], np.array(ch.tension_log)[:, 1])
+    d_samp = np.max(np.abs(out["sampled"][0] - out["every"][0]))
+    d_wave = np.max(np.abs(out["every"][0] - out["still"][0]))
+    assert d_wave > 1e-2  # the waves act on the line
+    assert d_samp < 2e-3 * d_wave, (d_samp, d_wave)
+    t_samp = np.max(np.abs(out["sampled"][1] - out["every"][1]))
+    t_wave = np.max(np.abs(out["every"][1] - out["still"][1]))
+    assert t_samp < 2e-3 * t_wave, (t_samp, t_wave)

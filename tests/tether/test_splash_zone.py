@@ -18,10 +18,16 @@ from seamanip.tether.lumped_mass import (
     TetherModel,
     end_loads,
     node_forces,
+    node_state,
     pack_state,
     rhs,
 )
-from seamanip.tether.splash_zone import WaveField, wave_kinematics_ned
+from seamanip.tether.splash_zone import (
+    SampledWaves,
+    WaveField,
+    sample_nodes_kernel,
+    wave_kinematics_ned,
+)
 from seamanip.waves.dispersion import wavenumber
 from seamanip.waves.kinematics import airy_kinematics
 from seamanip.waves.sea import synthesise
@@ -217,6 +223,105 @@ def test_zero_waves_on_a_submerged_line_equal_still_water_bit_for_bit():
     assert np.all(node_forces(model, y, b).wet)
     for f in (rhs, kn.rhs_fast):
         assert np.array_equal(f(model, y, a), f(model, y, b))
+
+
+def _sampled(model, y, inp, H):
+    r0, v0 = node_state(model, y, inp)
+    return SampledWaves.sample(inp.waves, float(inp.time), H, r0, v0), r0, v0
+
+
+def test_sampled_waves_at_the_step_ends_equal_the_field():
+    model, y, inp = _surface_case(4)
+    H = 0.01
+    sw, r0, v0 = _sampled(model, y, inp, H)
+    for f, rr in ((0.0, r0), (1.0, r0 + H * v0)):
+        eta, wet, u, a = wave_kinematics_ned(inp.waves, float(inp.time) + f * H, rr)
+        eta_s, wet_s, u_s, a_s = wave_kinematics_ned(sw, float(inp.time) + f * H, rr)
+        np.testing.assert_allclose(eta_s, eta, rtol=0, atol=1e-13)
+        assert np.array_equal(wet_s, wet)
+        np.testing.assert_allclose(u_s, u, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(a_s, a, rtol=0, atol=1e-13)
+    # the compiled sampling equals the numpy one
+    K = np.empty((2, r0.shape[0], 7))
+    W = inp.waves.packed()
+    sample_nodes_kernel(W, float(inp.waves.depth), float(inp.time), H, r0, v0, K)
+    np.testing.assert_allclose(K, sw.samples, rtol=1e-13, atol=1e-13)
+
+
+def test_sampled_waves_kernel_equals_reference_and_stays_close_to_the_field():
+    """Sampled (start/end of a 10 ms step, linear between) vs every-stage evaluation."""
+    worst = 0.0
+    n_dry = 0
+    for seed in range(12):
+        model, y, inp = _surface_case(seed)
+        H = 0.01
+        sw, _, _ = _sampled(model, y, inp, H)
+        for f in (0.0, 0.37, 0.5, 1.0):
+            t = float(inp.time) + f * H
+            exact = TetherInputs(inp.top_pos, inp.top_vel, inp.bottom_pos, inp.bottom_vel,
+                                 inp.current, waves=inp.waves, time=t)
+            samp = TetherInputs(inp.top_pos, inp.top_vel, inp.bottom_pos, inp.bottom_vel,
+                                inp.current, waves=sw, time=t)
+            ref = rhs(model, y, samp)
+            got = kn.rhs_fast(model, y, samp)
+            assert np.max(np.abs(got - ref)) <= 1e-12 * np.max(np.abs(ref)), (seed, f)
+            el, ek = end_loads(model, y, samp), kn.end_loads_fast(model, y, samp)
+            np.testing.assert_allclose(ek.top_force, el.top_force, rtol=1e-12, atol=1e-9)
+            np.testing.assert_allclose(ek.bottom_mass, el.bottom_mass, rtol=1e-12, atol=1e-9)
+            # the same state: only the interpolation in time differs from the field
+            nf_e, nf_s = node_forces(model, y, exact), node_forces(model, y, samp)
+            n_dry += int((~nf_s.wet).sum())
+            if np.array_equal(nf_e.wet, nf_s.wet):
+                d = rhs(model, y, exact)
+                worst = max(worst, float(np.max(np.abs(ref - d)) / np.max(np.abs(d))))
+    assert n_dry > 10
+    assert worst < 1e-3, worst
+
+
+def test_rk4_integration_with_sampled_waves_equals_reference():
+    model, y0, inp = _surface_case(5)
+    top, bot = np.asarray(inp.top_pos), np.asarray(inp.bottom_pos)
+    vt, vb = np.asarray(inp.top_vel), np.asarray(inp.bottom_vel)
+    h, n, t0 = 2e-4, 50, float(inp.time)
+    sw, _, _ = _sampled(model, y0, inp, n * h)
+
+    def f(s, y):
+        return rhs(model, y, TetherInputs(top_pos=top + vt * s, top_vel=vt,
+                                          bottom_pos=bot + vb * s, bottom_vel=vb,
+                                          current=inp.current, waves=sw, time=t0 + s))
+
+    y = y0.copy()
+    for i in range(n):
+        s = i * h
+        k1 = f(s, y)
+        k2 = f(s + h / 2, y + h / 2 * k1)
+        k3 = f(s + h / 2, y + h / 2 * k2)
+        k4 = f(s + h, y + h * k3)
+        y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    run = kn.integrate_rk4_fixed(model, y0, n, h, top=[top, vt], bottom=[bot, vb],
+                                 current=inp.current, waves=sw, t0=t0)
+    assert np.max(np.abs(run.y - y)) <= 1e-10 * np.max(np.abs(y))
+    # against the field at every stage: second order in the step, a small part of what
+    # the waves do over it (a random, strongly agitated state: 2e-3 at 10 ms)
+    kw = dict(top=[top, vt], bottom=[bot, vb], current=inp.current, t0=t0)
+    exact = kn.integrate_rk4_fixed(model, y0, n, h, waves=inp.waves, **kw).y
+    still = kn.integrate_rk4_fixed(model, y0, n, h, **kw).y
+    ratio = []
+    for k in (n, n // 2):
+        swk, _, _ = _sampled(model, y0, inp, k * h)
+        a = kn.integrate_rk4_fixed(model, y0, k, h, waves=swk, **kw).y
+        b = kn.integrate_rk4_fixed(model, y0, k, h, waves=inp.waves, **kw).y
+        c = kn.integrate_rk4_fixed(model, y0, k, h, **kw).y
+        ratio.append(np.max(np.abs(a - b)) / np.max(np.abs(b - c)))
+    assert np.max(np.abs(exact - still)) > 0.05
+    assert ratio[0] < 5e-3 and ratio[1] < ratio[0] / 2.5, ratio
+
+
+def test_bad_sampled_waves():
+    with pytest.raises(ValueError, match=r"allowed \(2, P, 7\)"):
+        SampledWaves(0.0, 0.01, np.zeros((3, 4, 7)))
+    with pytest.raises(ValueError, match="allowed > 0"):
+        SampledWaves(0.0, 0.0, np.zeros((2, 4, 7)))
 
 
 def test_bad_wave_field():

@@ -67,6 +67,7 @@ from seamanip.sim.system import Block, Input, StateLayout
 from seamanip.systems import rov_system as rs
 from seamanip.systems.rov_plant import RovPlant, rov_outputs
 from seamanip.tether import lumped_mass as tl
+from seamanip.tether.splash_zone import SampledWaves
 
 Array = NDArray[np.float64]
 
@@ -283,15 +284,24 @@ class ShipRovChain(StepBound):
         Tether sub-step as a fraction of its stable step.
     x_ref : array_like, optional
         Reference state of the step bound (the vehicle part).
+    wave_kinematics : {"sampled", "every_stage"}
+        How the umbilical's nodes see the waves: sampled at the start and the end of each
+        macro step, linear in time between (:class:`seamanip.tether.splash_zone.SampledWaves`,
+        second order in the step; the default), or the Airy sum at every RK4 stage of the
+        sub-cycle (about 20 times the cost at a 10 ms macro step).
     """
 
     def __init__(self, system: rs.ROVSystem, top: TopMotion, *, waves=None,  # noqa: ANN001
                  compensator=None, winch_input: bool = False,  # noqa: ANN001
                  q_ref: Callable | None = None, u0: ArrayLike | None = None,
                  implementation: str = "fast", tether_courant: float = 1.0,
-                 x_ref: ArrayLike | None = None) -> None:
+                 x_ref: ArrayLike | None = None, wave_kinematics: str = "sampled") -> None:
         if system.tether is None or system.winch is None:
             raise ValueError("ShipRovChain: the chain needs a tether and a winch at the tip")
+        if wave_kinematics not in ("sampled", "every_stage"):
+            raise ValueError(f"ShipRovChain: wave_kinematics = {wave_kinematics!r}; allowed "
+                             "'sampled' or 'every_stage'")
+        self.wave_kinematics = wave_kinematics
         if implementation not in ("fast", "reference"):
             raise ValueError(f"ShipRovChain: implementation = {implementation!r}; allowed "
                              "'fast' or 'reference'")
@@ -525,6 +535,9 @@ class ShipRovChain(StepBound):
         if xc is not None:
             p_top0 = p_top0 + np.array([0.0, 0.0, xc[0]])
             v_top0 = v_top0 + np.array([0.0, 0.0, xc[1]])
+        if waves is not None and self.wave_kinematics == "sampled":
+            r0, v0 = tl.node_state(tm, y, tinp(p_top0, v_top0, p_a, v_a, Lw, Lwd, t))
+            waves = SampledWaves.sample(waves, t, H, r0, v0)
         inp0 = tinp(p_top0, v_top0, p_a, v_a, Lw, Lwd, t)
         el = kern.end_loads_fast(tm, y, inp0) if fast else tl.end_loads(tm, y, inp0)
         TF0 = (el.bottom_force, el.bottom_mass, el.top_tension)
@@ -571,7 +584,7 @@ class ShipRovChain(StepBound):
                                       (er.loads.bottom_force, M_end, er.loads.top_tension))
         else:
             yy, xc_new, lh, le, log = self._subcycle(t, y, xc, topc, p_a, v_a, a0, cur, Lw,
-                                                     Lwd, h, m_sub, M_end, H)
+                                                     Lwd, h, m_sub, M_end, H, waves)
             loads = mr.SubcycledLoads(yy, lh, le)
         self.last_advance_info = {"tether_substeps": m_sub}
 
@@ -595,7 +608,7 @@ class ShipRovChain(StepBound):
 
     def _subcycle(self, t: float, y: Array, xc: Array | None, topc: Array, p_a: Array,
                   v_a: Array, a0: Array, cur: Array, Lw: float, Lwd: float, h: float,
-                  m_sub: int, M_end: Array, H: float):  # noqa: ANN202
+                  m_sub: int, M_end: Array, H: float, waves):  # noqa: ANN001, ANN202
         """RK4 sub-steps of the tether (with the rod ``[s, s']`` when ``xc`` is given).
 
         The stages are those of :func:`seamanip.systems.rov_system.subcycle_tether`; with
@@ -609,7 +622,6 @@ class ShipRovChain(StepBound):
         s = self.model
         tm = s.tether
         phc = self.compensator
-        waves = self.waves
         fast = self.fast
         from seamanip.tether import kernels as kern
 

@@ -55,7 +55,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seamanip.tether.lumped_mass import EndLoads, TetherInputs, TetherModel
-from seamanip.tether.splash_zone import WaveField, wave_nodes_kernel
+from seamanip.tether.splash_zone import (
+    SampledWaves,
+    WaveField,
+    sampled_nodes_kernel,
+    wave_nodes_kernel,
+)
 
 Array = NDArray[np.float64]
 
@@ -206,7 +211,7 @@ def _length_terms(P, N, L, Ld, l, ldot, lnode, wzn, inv_mn, d_inv):  # noqa: ANN
 
 @nb.njit(cache=True)
 def _forces(P, N, r, v, cur, F, q, T, inv_mn, d_inv, l, ldot, lnode, wzn, lstr, e, pw,  # noqa: ANN001, ANN202, E501
-            W, wdepth, tw, wet, uw, aw, imn_w, dinv_w):
+            W, wdepth, tw, wet, uw, aw, imn_w, dinv_w, K, kf):
     """Net node forces ``F`` (no inertia), tangents ``q``, tensions ``T``, inverse masses.
 
     Mirrors :func:`seamanip.tether.lumped_mass.node_forces` operation by operation; the
@@ -218,7 +223,9 @@ def _forces(P, N, r, v, cur, F, q, T, inv_mn, d_inv, l, ldot, lnode, wzn, lstr, 
     components (M = 0: still water, the code path without waves), ``wdepth`` the depth,
     ``tw`` the time; ``wet``, ``uw``, ``aw`` receive the nodes' wetness and fluid
     kinematics and ``imn_w``, ``dinv_w`` the inverse masses with dry nodes' added mass
-    removed (use them instead of ``inv_mn``, ``d_inv`` when M > 0).
+    removed (use them instead of ``inv_mn``, ``d_inv`` when M > 0). Sampled waves
+    (:class:`~seamanip.tether.splash_zone.SampledWaves`): ``K`` (2, N + 1, 7) with
+    ``kf`` the fraction of its step (``K`` with no rows: not sampled; then ``W`` is used).
     """
     p_drag = 0.0
     p_damp = 0.0
@@ -259,9 +266,12 @@ def _forces(P, N, r, v, cur, F, q, T, inv_mn, d_inv, l, ldot, lnode, wzn, lstr, 
             F[i, k] = T[i] * e[i, k] - T[i - 1] * e[i - 1, k]
     # weight and buoyancy
     free = P[_FREE] > 0.5
-    waves = W.shape[0] > 0
+    waves = W.shape[0] > 0 or K.shape[0] > 0
     if waves:
-        wave_nodes_kernel(W, wdepth, tw, r, wet, uw, aw)
+        if K.shape[0] > 0:
+            sampled_nodes_kernel(K, kf, r, wet, uw, aw)
+        else:
+            wave_nodes_kernel(W, wdepth, tw, r, wet, uw, aw)
         for i in range(N + 1):
             if wet[i] > 0.5:
                 F[i, 2] += wzn[i]
@@ -411,12 +421,12 @@ def _fill_nodes(y, N, m, free, tp, tv, bp, bv, r, v):  # noqa: ANN001, ANN202
 
 
 @nb.njit(cache=True)
-def _rhs_end_kernel(P, N, m, y, tp, tv, bp, bv, cur, L, Ld, out, ends, W, wdepth, tw):  # noqa: ANN001, ANN202, E501
+def _rhs_end_kernel(P, N, m, y, tp, tv, bp, bv, cur, L, Ld, out, ends, W, wdepth, tw, K, kf):  # noqa: ANN001, ANN202, E501
     """One evaluation: state derivative into ``out``, end quantities into ``ends``.
 
     ``ends`` (38): F_0, F_N, T_0, T_N-1, q_0, q_N, inv_mn0, d_inv0, inv_mnN, d_invN, (2
-    unused), M_0 (9), M_N (9). ``W, wdepth, tw``: waves (M = 0 rows: none), as in
-    :func:`_forces`.
+    unused), M_0 (9), M_N (9). ``W, wdepth, tw``: waves (M = 0 rows: none), ``K, kf``
+    sampled waves (no rows: none), as in :func:`_forces`.
     """
     r = np.empty((N + 1, 3))
     v = np.empty((N + 1, 3))
@@ -432,7 +442,7 @@ def _rhs_end_kernel(P, N, m, y, tp, tv, bp, bv, cur, L, Ld, out, ends, W, wdepth
     lstr = np.empty(N)
     e = np.empty((N, 3))
     free = P[_FREE] > 0.5
-    waves = W.shape[0] > 0
+    waves = W.shape[0] > 0 or K.shape[0] > 0
     if waves:
         wet = np.ones(N + 1)
         uw = np.zeros((N + 1, 3))
@@ -448,7 +458,7 @@ def _rhs_end_kernel(P, N, m, y, tp, tv, bp, bv, cur, L, Ld, out, ends, W, wdepth
     _fill_nodes(y, N, m, free, tp, tv, bp, bv, r, v)
     _length_terms(P, N, L, Ld, l, ldot, lnode, wzn, inv_mn, d_inv)
     _forces(P, N, r, v, cur, F, q, T, inv_mn, d_inv, l, ldot, lnode, wzn, lstr, e,
-            np.empty(2), W, wdepth, tw, wet, uw, aw, imn_w, dinv_w)
+            np.empty(2), W, wdepth, tw, wet, uw, aw, imn_w, dinv_w, K, kf)
     if waves:
         inv_mn = imn_w
         d_inv = dinv_w
@@ -484,11 +494,12 @@ def _poly(c, s, out_p, out_v):  # noqa: ANN001, ANN202
 
 
 @nb.njit(cache=True)
-def _rk4_loop(P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res, W, wdepth, t0):  # noqa: ANN001, ANN202, E501
+def _rk4_loop(P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res, W, wdepth, t0, K, kt0, kH):  # noqa: ANN001, ANN202, E501
     """``n_steps`` RK4 steps from local time ``s0``; returns ``(y, finite)``.
 
     Waves (``W`` with M > 0 rows, :func:`_forces`) are evaluated at the absolute time
-    ``t0 + s``.
+    ``t0 + s``; sampled waves (``K`` with rows) at the fraction ``(t0 + s - kt0) / kH`` of
+    their step.
 
     ``res`` (26): mean F_0 (3), mean F_N (3), mean abs F_0, final F_0 (3), final F_N (3),
     final T_0, final T_N-1, final abs F_0, final q_0 (3), q_N (3), inv_mn0, d_inv0,
@@ -527,7 +538,7 @@ def _rk4_loop(P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res, W, wdepth
     acc = np.zeros(11)
     pw = np.empty(2)
     wts = (1.0, 2.0, 2.0, 1.0)
-    waves = W.shape[0] > 0
+    waves = W.shape[0] > 0 or K.shape[0] > 0
     wet = np.ones(N + 1)
     uw = np.zeros((N + 1, 3))
     aw = np.zeros((N + 1, 3))
@@ -565,7 +576,8 @@ def _rk4_loop(P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res, W, wdepth
                 L_last = Lp[0]
                 Ld_last = Lv[0]
             _forces(P, N, r, v, cur, F, q, T, inv_mn, d_inv, l, ldot, lnode, wzn, lstr, e,
-                    pw, W, wdepth, t0 + ts, wet, uw, aw, imn_w, dinv_w)
+                    pw, W, wdepth, t0 + ts, wet, uw, aw, imn_w, dinv_w, K,
+                    (t0 + ts - kt0) / kH)
             if waves:
                 _accel_into(yt, N, m, F, q, imn_w, dinv_w, kout)
             else:
@@ -590,7 +602,7 @@ def _rk4_loop(P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res, W, wdepth
     _fill_nodes(y, N, m, free, tp, tv, bp, bv, r, v)
     _length_terms(P, N, Lp[0], Lv[0], l, ldot, lnode, wzn, inv_mn, d_inv)
     _forces(P, N, r, v, cur, F, q, T, inv_mn, d_inv, l, ldot, lnode, wzn, lstr, e, pw,
-            W, wdepth, t0 + ts, wet, uw, aw, imn_w, dinv_w)
+            W, wdepth, t0 + ts, wet, uw, aw, imn_w, dinv_w, K, (t0 + ts - kt0) / kH)
     if waves:
         for i in range(N + 1):
             inv_mn[i] = imn_w[i]
@@ -654,7 +666,7 @@ def rhs_end(P: Array, N: int, m: int, y: Array, tp: Array, tv: Array, bp: Array,
     None
     """
     _rhs_end_kernel(P, N, m, y, tp, tv, bp, bv, cur, L, Ld, out, ends, np.empty((0, 6)),
-                    np.inf, 0.0)
+                    np.inf, 0.0, np.empty((0, 1, 7)), 0.0)
 
 
 @nb.njit(cache=True)
@@ -700,7 +712,7 @@ def rk4_stretch(P: Array, N: int, m: int, y0: Array, s0: float, n_steps: int, h:
         Whether the state stayed finite.
     """
     return _rk4_loop(P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res,
-                     np.empty((0, 6)), np.inf, 0.0)
+                     np.empty((0, 6)), np.inf, 0.0, np.empty((0, 1, 7)), 0.0, 1.0)
 
 
 @nb.njit(cache=True)
@@ -724,7 +736,8 @@ def rhs_end_waves(P: Array, N: int, m: int, y: Array, tp: Array, tv: Array, bp: 
     -------
     None
     """
-    _rhs_end_kernel(P, N, m, y, tp, tv, bp, bv, cur, L, Ld, out, ends, W, wdepth, t)
+    _rhs_end_kernel(P, N, m, y, tp, tv, bp, bv, cur, L, Ld, out, ends, W, wdepth, t,
+                    np.empty((0, 1, 7)), 0.0)
 
 
 @nb.njit(cache=True)
@@ -751,7 +764,57 @@ def rk4_stretch_waves(P: Array, N: int, m: int, y0: Array, s0: float, n_steps: i
     finite : bool
         Whether the state stayed finite.
     """
-    return _rk4_loop(P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res, W, wdepth, t0)
+    return _rk4_loop(P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res, W, wdepth, t0,
+                     np.empty((0, 1, 7)), 0.0, 1.0)
+
+
+@nb.njit(cache=True)
+def rhs_end_sampled(P: Array, N: int, m: int, y: Array, tp: Array, tv: Array, bp: Array,
+                    bv: Array, cur: Array, L: float, Ld: float, out: Array, ends: Array,
+                    K: Array, kf: float) -> None:
+    """:func:`rhs_end` with sampled waves (:class:`~seamanip.tether.splash_zone.SampledWaves`).
+
+    Parameters
+    ----------
+    P, N, m, y, tp, tv, bp, bv, cur, L, Ld, out, ends
+        As in :func:`rhs_end`.
+    K : ndarray (2, N + 1, 7)
+        :attr:`SampledWaves.samples`.
+    kf : float
+        Fraction of the sampled step.
+
+    Returns
+    -------
+    None
+    """
+    _rhs_end_kernel(P, N, m, y, tp, tv, bp, bv, cur, L, Ld, out, ends, np.empty((0, 6)),
+                    np.inf, 0.0, K, kf)
+
+
+@nb.njit(cache=True)
+def rk4_stretch_sampled(P: Array, N: int, m: int, y0: Array, s0: float, n_steps: int,
+                        h: float, topc: Array, botc: Array, lenc: Array, cur: Array,
+                        res: Array, K: Array, kH: float) -> tuple[Array, bool]:
+    """:func:`rk4_stretch` with sampled waves over a step of length ``kH`` from ``s = 0``.
+
+    Parameters
+    ----------
+    P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res
+        As in :func:`rk4_stretch`.
+    K : ndarray (2, N + 1, 7)
+        :attr:`SampledWaves.samples` of the step that starts at local time 0.
+    kH : float
+        Its length [s].
+
+    Returns
+    -------
+    y : ndarray (6 m,)
+        Final state.
+    finite : bool
+        Whether the state stayed finite.
+    """
+    return _rk4_loop(P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res,
+                     np.empty((0, 6)), np.inf, 0.0, K, 0.0, kH)
 
 
 # --------------------------------------------------------------------------- wrappers
@@ -780,10 +843,18 @@ _NO_WAVES = np.empty((0, 6))
 _NO_WAVES.setflags(write=False)
 
 
-def _waves(field: WaveField | None) -> tuple[Array, float]:
+_NO_SAMPLES = np.empty((0, 1, 7))
+_NO_SAMPLES.setflags(write=False)
+
+
+def _waves(field: WaveField | SampledWaves | None
+           ) -> tuple[Array, float, Array, float, float]:
+    """``(W, depth, K, t0, H)`` of a wave field, its samples over a step, or none."""
     if field is None:
-        return _NO_WAVES, np.inf
-    return field.packed(), float(field.depth)
+        return _NO_WAVES, np.inf, _NO_SAMPLES, 0.0, 1.0
+    if isinstance(field, SampledWaves):
+        return _NO_WAVES, np.inf, field.samples, field.t0, field.duration
+    return field.packed(), float(field.depth), _NO_SAMPLES, 0.0, 1.0
 
 
 def _v3(a: ArrayLike) -> Array:
@@ -801,11 +872,12 @@ def _eval(model: TetherModel, y: ArrayLike, inputs: TetherInputs) -> tuple[Array
                          f"{m} free nodes.")
     out = np.empty(6 * m)
     ends = np.empty(38)
-    W, wd = _waves(inputs.waves)
+    W, wd, K, kt0, kH = _waves(inputs.waves)
     _rhs_end_kernel(model_params(model), model.n_segments, m, y, _v3(inputs.top_pos),
                     _v3(inputs.top_vel), _v3(inputs.bottom_pos), _v3(inputs.bottom_vel),
                     _current(model, inputs.current), _length(model, inputs),
-                    float(inputs.length_rate), out, ends, W, wd, float(inputs.time))
+                    float(inputs.length_rate), out, ends, W, wd, float(inputs.time), K,
+                    (float(inputs.time) - kt0) / kH)
     return out, ends
 
 
@@ -1029,9 +1101,10 @@ def integrate_rk4_fixed(model: TetherModel, y: ArrayLike, n_steps: int, dt: floa
     bc = _coeffs(bottom, 3, "bottom")
     lc = _coeffs(model.length if length is None else length, 1, "length")
     res = np.empty(30)
-    W, wd = _waves(waves)
+    W, wd, K, kt0, kH = _waves(waves)
     yf, ok = _rk4_loop(model_params(model), model.n_segments, m, y, float(s0), int(n_steps),
-                       float(dt), tc, bc, lc, _current(model, current), res, W, wd, float(t0))
+                       float(dt), tc, bc, lc, _current(model, current), res, W, wd, float(t0),
+                       K, kt0, kH)
     if not ok:
         raise RuntimeError(f"integrate_rk4_fixed: the tether state became non-finite with "
                            f"dt = {dt:.4g} s; the step exceeds the stability limit (auto_dt).")

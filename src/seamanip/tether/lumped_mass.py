@@ -80,7 +80,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seamanip.frames import G_PAPERS
-from seamanip.tether.splash_zone import WaveField, wave_kinematics_ned
+from seamanip.tether.splash_zone import SampledWaves, WaveField, wave_kinematics_ned
 
 Array = NDArray[np.float64]
 
@@ -356,9 +356,10 @@ class TetherInputs:
         Unstretched free length ``L`` [m]; None: ``model.length``.
     length_rate : float
         ``dL/dt`` [m/s] (winch payout rate, positive paying out).
-    waves : WaveField or None
-        Incident waves (:class:`seamanip.tether.splash_zone.WaveField`, NED); None: still
-        water (default).
+    waves : WaveField, SampledWaves or None
+        Incident waves (:class:`seamanip.tether.splash_zone.WaveField`, NED), or their
+        samples at the nodes over a step (:class:`~seamanip.tether.splash_zone.SampledWaves`);
+        None: still water (default).
     time : float
         Time [s] at which the waves are evaluated.
     """
@@ -370,7 +371,7 @@ class TetherInputs:
     current: ArrayLike = (0.0, 0.0, 0.0)
     length: float | None = None
     length_rate: float = 0.0
-    waves: WaveField | None = None
+    waves: WaveField | SampledWaves | None = None
     time: float = 0.0
 
 

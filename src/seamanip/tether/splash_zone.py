@@ -60,6 +60,20 @@ with ``ch = cosh(k(zu+h))/sinh(kh)``, ``sh = sinh(k(zu+h))/sinh(kh)`` (deep wate
 :class:`seamanip.waves.sea.WaveComponents` (Z-up: ``c = (cos beta, -sin beta)`` in NED)
 through :meth:`WaveField.from_sea`, so the ship's excitation and the tether's kinematics
 come from one set of components and phases.
+Sampled kinematics over a macro step (:class:`SampledWaves`, declared)
+---------------------------------------------------------------------
+Summing the Airy components at every node at every RK4 stage of the tether's sub-cycle
+(``4 m_sub`` evaluations per macro step of the coupled vehicle) costs nearly all of a
+chain run's time, while the wave field changes on the scale of the wave periods (seconds)
+and a macro step is ~10 ms. A caller that steps the line in macro steps ``H`` may instead
+**sample** the field: elevation, velocity and acceleration at each node at the step's start
+(positions ``r_0``) and at its end (the positions predicted to first order,
+``r_0 + H v_0``), linear in time between. A node is wet when its *current* depth is below
+the interpolated elevation, so a node crossing the surface switches at the right instant.
+The error is second order in the step: ``O((w H)^2)`` in time (``7e-5`` relative for
+``w = 2.4 rad/s``, ``H = 10 ms``) and ``O(k |a| H^2)`` from the predicted positions; the
+chain's tests compare it with the evaluation at every stage
+(``tests/systems/test_ship_rov_chain.py``).
 """
 
 from __future__ import annotations
@@ -74,7 +88,7 @@ from seamanip.waves.dispersion import wavenumber
 
 Array = NDArray[np.float64]
 
-__all__ = ["WaveField", "wave_kinematics_ned"]
+__all__ = ["WaveField", "SampledWaves", "wave_kinematics_ned", "airy_points"]
 
 
 @dataclass(frozen=True)
@@ -182,9 +196,8 @@ class WaveField:
         return c
 
 
-def wave_kinematics_ned(field: WaveField, t: float, r: ArrayLike
-                        ) -> tuple[Array, Array, Array, Array]:
-    """Elevation, wetness, fluid velocity and acceleration at points (numpy reference).
+def airy_points(field: WaveField, t: float, r: ArrayLike) -> tuple[Array, Array, Array]:
+    """Elevation and fluid kinematics at points, wet or not (numpy reference).
 
     Parameters
     ----------
@@ -198,10 +211,10 @@ def wave_kinematics_ned(field: WaveField, t: float, r: ArrayLike
     -------
     eta : ndarray, shape (P,)
         Elevation above each point's (x, y) [m], up positive.
-    wet : ndarray of bool, shape (P,)
-        ``z > -eta`` (below the instantaneous surface).
     u, a : ndarray, shape (P, 3)
-        Fluid velocity [m/s] and local acceleration [m/s^2], NED; zero at dry points.
+        Fluid velocity [m/s] and local acceleration [m/s^2], NED, at the point's depth
+        (taken at ``z = 0`` above still water, at the seabed below it); not zeroed above
+        the surface.
     """
     r = np.atleast_2d(np.asarray(r, dtype=float))
     W = field.packed()
@@ -211,7 +224,6 @@ def wave_kinematics_ned(field: WaveField, t: float, r: ArrayLike
         + ph[None, :]
     c, s = np.cos(th), np.sin(th)
     eta = c @ amp
-    wet = r[:, 2] > -eta
     zu = np.minimum(-r[:, 2], 0.0)
     if np.isfinite(h):
         zu = np.maximum(zu, -h)
@@ -231,9 +243,116 @@ def wave_kinematics_ned(field: WaveField, t: float, r: ArrayLike
     a[:, 0] = -((s * ch) @ (aw2 * cx))
     a[:, 1] = -((s * ch) @ (aw2 * cy))
     a[:, 2] = (c * sh) @ aw2
+    return eta, u, a
+
+
+def wave_kinematics_ned(field: WaveField | SampledWaves, t: float, r: ArrayLike
+                        ) -> tuple[Array, Array, Array, Array]:
+    """Elevation, wetness, fluid velocity and acceleration at points (numpy reference).
+
+    Parameters
+    ----------
+    field : WaveField or SampledWaves
+        The wave field, or its samples over a step (then ``r`` are the nodes it was
+        sampled at, in the same order).
+    t : float
+        Time [s].
+    r : array_like, shape (P, 3)
+        Points [m], NED.
+
+    Returns
+    -------
+    eta : ndarray, shape (P,)
+        Elevation above each point's (x, y) [m], up positive.
+    wet : ndarray of bool, shape (P,)
+        ``z > -eta`` (below the instantaneous surface).
+    u, a : ndarray, shape (P, 3)
+        Fluid velocity [m/s] and local acceleration [m/s^2], NED; zero at dry points.
+    """
+    r = np.atleast_2d(np.asarray(r, dtype=float))
+    if isinstance(field, SampledWaves):
+        eta, u, a = field.at(t)
+    else:
+        eta, u, a = airy_points(field, t, r)
+    wet = r[:, 2] > -eta
     u[~wet] = 0.0
     a[~wet] = 0.0
     return eta, wet, u, a
+
+
+@dataclass(frozen=True)
+class SampledWaves:
+    """A wave field sampled at a line's nodes at the start and end of a step (module doc).
+
+    Attributes
+    ----------
+    t0 : float
+        Start of the step [s].
+    duration : float
+        Step length ``H`` [s], > 0.
+    samples : ndarray, shape (2, P, 7)
+        ``[eta, u_x, u_y, u_z, a_x, a_y, a_z]`` at each node at ``t0`` and ``t0 + H``
+        (elevation [m], up positive; velocity [m/s], acceleration [m/s^2], NED; not zeroed
+        above the surface).
+    """
+
+    t0: float
+    duration: float
+    samples: Array
+
+    def __post_init__(self) -> None:
+        k = np.ascontiguousarray(self.samples, dtype=float)
+        if k.ndim != 3 or k.shape[0] != 2 or k.shape[2] != 7:
+            raise ValueError(f"SampledWaves: samples has shape {k.shape}; allowed (2, P, 7)")
+        if not (np.isfinite(self.duration) and self.duration > 0):
+            raise ValueError(f"SampledWaves: duration = {self.duration!r} s; allowed > 0")
+        k.setflags(write=False)
+        object.__setattr__(self, "samples", k)
+
+    @classmethod
+    def sample(cls, field: WaveField, t0: float, duration: float, r0: ArrayLike,
+               v0: ArrayLike) -> SampledWaves:
+        """Sample ``field`` at ``r0`` (time ``t0``) and ``r0 + duration v0`` (at the end).
+
+        Parameters
+        ----------
+        field : WaveField
+        t0, duration : float
+            Step start and length [s].
+        r0, v0 : array_like, shape (P, 3)
+            Node positions [m] and velocities [m/s] at ``t0``, NED.
+
+        Returns
+        -------
+        SampledWaves
+        """
+        r0 = np.atleast_2d(np.asarray(r0, dtype=float))
+        r1 = r0 + float(duration) * np.atleast_2d(np.asarray(v0, dtype=float))
+        k = np.empty((2, r0.shape[0], 7))
+        for j, (tt, rr) in enumerate(((t0, r0), (t0 + duration, r1))):
+            eta, u, a = airy_points(field, tt, rr)
+            k[j, :, 0] = eta
+            k[j, :, 1:4] = u
+            k[j, :, 4:7] = a
+        return cls(float(t0), float(duration), k)
+
+    def at(self, t: float) -> tuple[Array, Array, Array]:
+        """Elevation, velocity and acceleration at the nodes at time ``t`` (linear).
+
+        Parameters
+        ----------
+        t : float
+            Time [s], within the step (not checked: a stage at the step's end may round
+            past it).
+
+        Returns
+        -------
+        eta : ndarray (P,)
+        u, a : ndarray (P, 3)
+        """
+        f = (float(t) - self.t0) / self.duration
+        k = (1.0 - f) * self.samples[0] + f * self.samples[1]
+        return k[:, 0].copy(), k[:, 1:4].copy(), k[:, 4:7].copy()
 
 
 @nb.njit(cache=True)
@@ -260,52 +379,124 @@ def wave_nodes_kernel(W, depth, t, r, wet, u, a):  # noqa: ANN001, ANN201
     None
     """
     P = r.shape[0]
+    k7 = np.empty(7)
+    for i in range(P):
+        _airy_point(W, depth, t, r[i, 0], r[i, 1], r[i, 2], k7)
+        if r[i, 2] > -k7[0]:
+            wet[i] = 1.0
+            for kk in range(3):
+                u[i, kk] = k7[1 + kk]
+                a[i, kk] = k7[4 + kk]
+        else:
+            wet[i] = 0.0
+            for kk in range(3):
+                u[i, kk] = 0.0
+                a[i, kk] = 0.0
+
+
+@nb.njit(cache=True)
+def _airy_point(W, depth, t, x, y, z, out):  # noqa: ANN001, ANN202
+    """``[eta, u (3), a (3)]`` at one point into ``out`` (as :func:`airy_points`)."""
     M = W.shape[0]
     finite = np.isfinite(depth)
-    for i in range(P):
-        x = r[i, 0]
-        y = r[i, 1]
-        zu = -r[i, 2]
-        if zu > 0.0:
-            zu = 0.0
-        if finite and zu < -depth:
-            zu = -depth
-        eta = 0.0
-        ux = uy = uz = 0.0
-        ax = ay = az = 0.0
-        for j in range(M):
-            amp = W[j, 0]
-            w = W[j, 1]
-            k = W[j, 2]
-            th = w * t - k * (x * W[j, 4] + y * W[j, 5]) + W[j, 3]
-            c = np.cos(th)
-            s = np.sin(th)
-            eta += amp * c
-            if finite:
-                e1 = np.exp(k * zu)
-                e2 = np.exp(-k * (zu + 2.0 * depth))
-                dm = -np.expm1(-2.0 * k * depth)
-                ch = (e1 + e2) / dm
-                sh = (e1 - e2) / dm
-            else:
-                ch = np.exp(k * zu)
-                sh = ch
-            aw = amp * w
-            aw2 = aw * w
-            ux += c * ch * (aw * W[j, 4])
-            uy += c * ch * (aw * W[j, 5])
-            uz += s * sh * aw
-            ax -= s * ch * (aw2 * W[j, 4])
-            ay -= s * ch * (aw2 * W[j, 5])
-            az += c * sh * aw2
+    zu = -z
+    if zu > 0.0:
+        zu = 0.0
+    if finite and zu < -depth:
+        zu = -depth
+    eta = 0.0
+    ux = uy = uz = 0.0
+    ax = ay = az = 0.0
+    for j in range(M):
+        amp = W[j, 0]
+        w = W[j, 1]
+        k = W[j, 2]
+        th = w * t - k * (x * W[j, 4] + y * W[j, 5]) + W[j, 3]
+        c = np.cos(th)
+        s = np.sin(th)
+        eta += amp * c
+        if finite:
+            e1 = np.exp(k * zu)
+            e2 = np.exp(-k * (zu + 2.0 * depth))
+            dm = -np.expm1(-2.0 * k * depth)
+            ch = (e1 + e2) / dm
+            sh = (e1 - e2) / dm
+        else:
+            ch = np.exp(k * zu)
+            sh = ch
+        aw = amp * w
+        aw2 = aw * w
+        ux += c * ch * (aw * W[j, 4])
+        uy += c * ch * (aw * W[j, 5])
+        uz += s * sh * aw
+        ax -= s * ch * (aw2 * W[j, 4])
+        ay -= s * ch * (aw2 * W[j, 5])
+        az += c * sh * aw2
+    out[0] = eta
+    out[1] = ux
+    out[2] = uy
+    out[3] = uz
+    out[4] = ax
+    out[5] = ay
+    out[6] = az
+
+
+@nb.njit(cache=True)
+def sample_nodes_kernel(W, depth, t0, H, r, v, K):  # noqa: ANN001, ANN201
+    """Compiled :meth:`SampledWaves.sample`: fills ``K`` (2, P, 7) from ``r``, ``v`` (P, 3).
+
+    Parameters
+    ----------
+    W : ndarray (M, 6)
+        :meth:`WaveField.packed`.
+    depth : float
+        Water depth [m].
+    t0, H : float
+        Step start and length [s].
+    r, v : ndarray (P, 3)
+        Node positions [m] and velocities [m/s] at ``t0``, NED.
+    K : ndarray (2, P, 7)
+        Filled with the samples at ``t0`` (at ``r``) and ``t0 + H`` (at ``r + H v``).
+
+    Returns
+    -------
+    None
+    """
+    for i in range(r.shape[0]):
+        _airy_point(W, depth, t0, r[i, 0], r[i, 1], r[i, 2], K[0, i])
+        _airy_point(W, depth, t0 + H, r[i, 0] + H * v[i, 0], r[i, 1] + H * v[i, 1],
+                    r[i, 2] + H * v[i, 2], K[1, i])
+
+
+@nb.njit(cache=True)
+def sampled_nodes_kernel(K, f, r, wet, u, a):  # noqa: ANN001, ANN201
+    """Compiled :meth:`SampledWaves.at` with the wetness of :func:`wave_kinematics_ned`.
+
+    Parameters
+    ----------
+    K : ndarray (2, P, 7)
+        :attr:`SampledWaves.samples`.
+    f : float
+        Fraction of the step, ``(t - t0) / H``.
+    r : ndarray (P, 3)
+        Current node positions [m], NED.
+    wet : ndarray (P,)
+        Filled with 1.0 (below the interpolated surface) or 0.0.
+    u, a : ndarray (P, 3)
+        Filled with the interpolated fluid kinematics (zero if dry).
+
+    Returns
+    -------
+    None
+    """
+    g = 1.0 - f
+    for i in range(r.shape[0]):
+        eta = g * K[0, i, 0] + f * K[1, i, 0]
         if r[i, 2] > -eta:
             wet[i] = 1.0
-            u[i, 0] = ux
-            u[i, 1] = uy
-            u[i, 2] = uz
-            a[i, 0] = ax
-            a[i, 1] = ay
-            a[i, 2] = az
+            for kk in range(3):
+                u[i, kk] = g * K[0, i, 1 + kk] + f * K[1, i, 1 + kk]
+                a[i, kk] = g * K[0, i, 4 + kk] + f * K[1, i, 4 + kk]
         else:
             wet[i] = 0.0
             for kk in range(3):
