@@ -184,3 +184,18 @@ def test_sampled_wave_kinematics_stay_close_to_every_stage():
     t_samp = np.max(np.abs(out["sampled"][1] - out["every"][1]))
     t_wave = np.max(np.abs(out["every"][1] - out["still"][1]))
     assert t_samp < 2e-3 * t_wave, (t_samp, t_wave)
+
+
+def test_top_motion_many_steps_equal_the_scalar_calls():
+    top = _heaving_top(5.0)
+    C = top.coefficients_many(0.37, 0.01, 300)
+    for k in (0, 1, 17, 299):
+        np.testing.assert_allclose(C[k], top.coefficients(0.37 + k * 0.01, 0.01), rtol=0,
+                                   atol=1e-12)
+    p, v = top.positions_velocities([0.0, 1.234, 5.0])
+    for j, t in enumerate((0.0, 1.234, 5.0)):
+        ps, vs, _ = top.state(t)
+        np.testing.assert_allclose(p[j], ps, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(v[j], vs, rtol=0, atol=1e-14)
+    with pytest.raises(ValueError, match="outside the ship record"):
+        top.coefficients_many(5.99, 0.01, 10)

@@ -370,7 +370,8 @@ class RovPlant(StepBound):
         return self._advance_reference(t, x, u, H)
 
     def _advance_span(self, t: float, x: Array, u: Mapping[str, Array], H: float,
-                      n_steps: int, per_out: int | None = None) -> Array:
+                      n_steps: int, per_out: int | None = None, *,
+                      chain: tuple | None = None, loop_args: tuple | None = None) -> Array:
         """``n_steps`` macro steps with the inputs held, in one compiled call.
 
         The scheme of :meth:`advance` through
@@ -394,6 +395,13 @@ class RovPlant(StepBound):
         per_out : int, optional
             Return the state every ``per_out`` steps (default: only the last); must divide
             ``n_steps``.
+        chain : tuple, optional
+            ``(TOPC, W, wdepth, t_start, LOG)`` of :func:`run_multirate` for a system
+            composing this one (a moving tether top, waves on the tether, a load log);
+            default :data:`~seamanip.vehicles.coupled_kernels.NO_CHAIN`.
+        loop_args : tuple, optional
+            The packed system (default: this plant's ``CoupledPack.loop_args``; a composing
+            system may pass it with another winch command).
 
         Returns
         -------
@@ -423,8 +431,10 @@ class RovPlant(StepBound):
                 else np.zeros(n))
         X = np.empty((n_rows, x.size))
         st, done, _, n_teth = ck.run_multirate(
-            *pk.loop_args, np.array(x, dtype=float), int(n_steps), float(H), per_out,
-            self.courant, self.winch_subcycle, U, QR, X, V_in, self.voltage_mode)
+            *(pk.loop_args if loop_args is None else loop_args), np.array(x, dtype=float),
+            int(n_steps), float(H), per_out,
+            self.courant, self.winch_subcycle, U, QR, X, V_in, self.voltage_mode,
+            *(ck.NO_CHAIN if chain is None else chain))
         self.last_advance_info = {"tether_substeps": int(n_teth)}
         if st == 0:
             return X

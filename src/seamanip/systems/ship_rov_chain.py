@@ -164,6 +164,56 @@ class TopMotion:
         a = (1.0 - w) * self.acceleration[i] + w * self.acceleration[i + 1]
         return p, v, a
 
+    def positions_velocities(self, t: ArrayLike) -> tuple[Array, Array]:
+        """Position and velocity at many times (:meth:`state`'s Hermite, vectorised).
+
+        Parameters
+        ----------
+        t : array_like (n,)
+            Times [s] within the record.
+
+        Returns
+        -------
+        p, v : ndarray (n, 3)
+        """
+        T = self.time
+        t = np.atleast_1d(np.asarray(t, float))
+        if t.size and not (T[0] - 1e-9 <= t.min() and t.max() <= T[-1] + 1e-9):
+            bad = t[(t < T[0] - 1e-9) | (t > T[-1] + 1e-9)][0]
+            raise ValueError(f"TopMotion: t = {bad!r} s outside the ship record "
+                             f"[{T[0]:g}, {T[-1]:g}] s")
+        i = np.clip(np.searchsorted(T, t, side="right") - 1, 0, T.size - 2)
+        s = (t - T[i])[:, None]
+        c = self._c[i]  # type: ignore[attr-defined]
+        p = c[:, 0] + s * (c[:, 1] + s * (c[:, 2] + s * c[:, 3]))
+        v = c[:, 1] + s * (2.0 * c[:, 2] + 3.0 * s * c[:, 3])
+        return p, v
+
+    def coefficients_many(self, t: float, H: float, n: int) -> Array:
+        """:meth:`coefficients` of ``n`` consecutive steps ``[t + k H, t + (k + 1) H]``.
+
+        Parameters
+        ----------
+        t : float
+            Start of the first step [s].
+        H : float
+            Step [s], > 0.
+        n : int
+            Steps.
+
+        Returns
+        -------
+        ndarray (n, 4, 3)
+        """
+        if not H > 0:
+            raise ValueError(f"TopMotion.coefficients_many: H = {H!r}; allowed > 0.")
+        p, v = self.positions_velocities(t + H * np.arange(n + 1))
+        p0, v0, p1, v1 = p[:-1], v[:-1], p[1:], v[1:]
+        dp = p1 - p0
+        c2 = (3.0 * dp / H - 2.0 * v0 - v1) / H
+        c3 = (-2.0 * dp / H + v0 + v1) / H**2
+        return np.ascontiguousarray(np.stack([p0, v0, c2, c3], axis=1))
+
     def coefficients(self, t: float, H: float) -> Array:
         """Cubic Hermite of the tip over ``[t, t + H]`` in the local time ``s`` (rows c0..c3).
 
@@ -339,6 +389,18 @@ class ShipRovChain(StepBound):
         #: vehicle's end load, min of the first and of the last segment tension [s, N]
         self.tension_log: list[tuple[float, ...]] = []
         self.last_advance_info: dict[str, int] = {}
+        # compiled stretches (the run loop's fixed mode): the vehicle's kernel with the
+        # tip's cubic per step and the sampled waves; the compensator's rod and the
+        # every-stage waves run one macro step at a time (advance)
+        spans = self.fast and compensator is None and (waves is None
+                                                       or wave_kinematics == "sampled")
+        self.advance_span = self._advance_span if spans else None
+        if waves is not None:
+            self._W = np.array(waves.packed())  # writable: one compiled specialisation
+            self._wdepth = float(waves.depth)
+        else:
+            self._W = np.zeros((0, 6))
+            self._wdepth = np.inf
 
     # ------------------------------------------------------------------ protocol
     def initial_state(self, x_rov: ArrayLike, compensator_state: ArrayLike | None = None
@@ -453,6 +515,20 @@ class ShipRovChain(StepBound):
 
     def _stability(self) -> tuple[float, str]:
         return self.rov._stability()
+
+    def prepare(self, method: str) -> None:
+        """Before a timed run: the vehicle's kernels loaded (or compiled, saying so).
+
+        Parameters
+        ----------
+        method : str
+            The run loop's mode.
+
+        Returns
+        -------
+        None
+        """
+        self.rov.prepare(method)
 
     # ------------------------------------------------------------------ winch
     def winch_command(self, u: Mapping[str, Array]):  # noqa: ANN201
@@ -605,6 +681,60 @@ class ShipRovChain(StepBound):
                                      float(a[:, 1].max()), float(a[:, 1].min()),
                                      float(a[:, 2].min()), float(a[:, 3].min())))
         return out
+
+    def _advance_span(self, t: float, x: Array, u: Mapping[str, Array], H: float,
+                      n_steps: int, per_out: int | None = None) -> Array:
+        """``n_steps`` macro steps with the inputs held, in one compiled call.
+
+        :meth:`advance`'s scheme through
+        :func:`seamanip.vehicles.coupled_kernels.run_multirate` with the tip's cubic per
+        step, the waves sampled at the nodes per step and the end loads logged
+        (``plant.advance_span``; None with the compensator or every-stage waves).
+
+        Parameters
+        ----------
+        t : float
+            Time of the first step [s].
+        x : ndarray
+            State at ``t``.
+        u : mapping
+            Inputs held over the stretch.
+        H : float
+            Macro step [s].
+        n_steps : int
+            Macro steps (>= 1).
+        per_out : int, optional
+            Return the state every ``per_out`` steps (default: only the last).
+
+        Returns
+        -------
+        ndarray (n_steps // per_out, size)
+            As :meth:`RovPlant.advance_span` (a diverged tether: NaN rows from there on).
+        """
+        rp = self.rov
+        TOPC = self.top.coefficients_many(t, H, n_steps)
+        LOG = np.full((n_steps, 8), np.nan)
+        args = None
+        if self.winch_input:
+            from seamanip.actuators.kernels import pack_winch
+
+            la = list(rp._pk.loop_args)
+            wp = pack_winch(self.model.winch, self.winch_command(u))
+            wp.flags.writeable = False
+            la[7] = wp
+            args = tuple(la)
+        X = rp._advance_span(t, x, u, H, n_steps, per_out,
+                             chain=(TOPC, self._W, self._wdepth, float(t), LOG),
+                             loop_args=args)
+        self.last_advance_info = dict(rp.last_advance_info)
+        ok = np.all(np.isfinite(LOG), axis=1)
+        T = t + H * np.arange(1, n_steps + 1)
+        for k in np.flatnonzero(ok):
+            r = LOG[k]
+            self.tension_log.append((float(T[k]), max(r[0], r[1]), min(r[0], r[1]),
+                                     max(r[2], r[3]), min(r[2], r[3]), min(r[4], r[5]),
+                                     min(r[6], r[7])))
+        return X
 
     def _subcycle(self, t: float, y: Array, xc: Array | None, topc: Array, p_a: Array,
                   v_a: Array, a0: Array, cur: Array, Lw: float, Lwd: float, h: float,

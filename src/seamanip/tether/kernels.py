@@ -632,6 +632,35 @@ def _rk4_loop(P, N, m, y0, s0, n_steps, h, topc, botc, lenc, cur, res, W, wdepth
     return y, ok
 
 
+#: index of the free-end flag in :func:`model_params`
+P_FREE = _FREE
+
+
+@nb.njit(cache=True)
+def fill_nodes(y: Array, N: int, m: int, free: bool, tp: Array, tv: Array, bp: Array,
+               bv: Array, r: Array, v: Array) -> None:
+    """All node positions and velocities from the state and the end motions (compiled).
+
+    Parameters
+    ----------
+    y : ndarray (6 m,)
+        Tether state (free nodes).
+    N, m : int
+        Segments and free nodes.
+    free : bool
+        The running end is free (an end body) rather than attached.
+    tp, tv, bp, bv : ndarray (3,)
+        Top and bottom end positions [m] and velocities [m/s], NED.
+    r, v : ndarray (N + 1, 3)
+        Filled with the nodes' positions and velocities.
+
+    Returns
+    -------
+    None
+    """
+    _fill_nodes(y, N, m, free, tp, tv, bp, bv, r, v)
+
+
 @nb.njit(cache=True)
 def rhs_end(P: Array, N: int, m: int, y: Array, tp: Array, tv: Array, bp: Array, bv: Array,
             cur: Array, L: float, Ld: float, out: Array, ends: Array) -> None:

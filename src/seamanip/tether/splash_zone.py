@@ -380,8 +380,9 @@ def wave_nodes_kernel(W, depth, t, r, wet, u, a):  # noqa: ANN001, ANN201
     """
     P = r.shape[0]
     k7 = np.empty(7)
+    DC = _depth_constants(W, depth)
     for i in range(P):
-        _airy_point(W, depth, t, r[i, 0], r[i, 1], r[i, 2], k7)
+        _airy_point(W, DC, depth, t, r[i, 0], r[i, 1], r[i, 2], k7)
         if r[i, 2] > -k7[0]:
             wet[i] = 1.0
             for kk in range(3):
@@ -395,7 +396,19 @@ def wave_nodes_kernel(W, depth, t, r, wet, u, a):  # noqa: ANN001, ANN201
 
 
 @nb.njit(cache=True)
-def _airy_point(W, depth, t, x, y, z, out):  # noqa: ANN001, ANN202
+def _depth_constants(W, depth):  # noqa: ANN001, ANN202
+    """Per component ``[exp(-2kh), 1 / (1 - exp(-2kh))]`` (finite depth ``h``)."""
+    M = W.shape[0]
+    DC = np.zeros((M, 2))
+    if np.isfinite(depth):
+        for j in range(M):
+            DC[j, 0] = np.exp(-2.0 * W[j, 2] * depth)
+            DC[j, 1] = 1.0 / (-np.expm1(-2.0 * W[j, 2] * depth))
+    return DC
+
+
+@nb.njit(cache=True)
+def _airy_point(W, DC, depth, t, x, y, z, out):  # noqa: ANN001, ANN202
     """``[eta, u (3), a (3)]`` at one point into ``out`` (as :func:`airy_points`)."""
     M = W.shape[0]
     finite = np.isfinite(depth)
@@ -415,15 +428,15 @@ def _airy_point(W, depth, t, x, y, z, out):  # noqa: ANN001, ANN202
         c = np.cos(th)
         s = np.sin(th)
         eta += amp * c
+        e1 = np.exp(k * zu)
         if finite:
-            e1 = np.exp(k * zu)
-            e2 = np.exp(-k * (zu + 2.0 * depth))
-            dm = -np.expm1(-2.0 * k * depth)
-            ch = (e1 + e2) / dm
-            sh = (e1 - e2) / dm
+            # cosh(k(zu+h))/sinh(kh) = (e1 + C/e1) / (1 - C), C = exp(-2kh) per component
+            e2 = DC[j, 0] / e1 if DC[j, 0] > 0.0 else 0.0
+            ch = (e1 + e2) * DC[j, 1]
+            sh = (e1 - e2) * DC[j, 1]
         else:
-            ch = np.exp(k * zu)
-            sh = ch
+            ch = e1
+            sh = e1
         aw = amp * w
         aw2 = aw * w
         ux += c * ch * (aw * W[j, 4])
@@ -462,9 +475,10 @@ def sample_nodes_kernel(W, depth, t0, H, r, v, K):  # noqa: ANN001, ANN201
     -------
     None
     """
+    DC = _depth_constants(W, depth)
     for i in range(r.shape[0]):
-        _airy_point(W, depth, t0, r[i, 0], r[i, 1], r[i, 2], K[0, i])
-        _airy_point(W, depth, t0 + H, r[i, 0] + H * v[i, 0], r[i, 1] + H * v[i, 1],
+        _airy_point(W, DC, depth, t0, r[i, 0], r[i, 1], r[i, 2], K[0, i])
+        _airy_point(W, DC, depth, t0 + H, r[i, 0] + H * v[i, 0], r[i, 1] + H * v[i, 1],
                     r[i, 2] + H * v[i, 2], K[1, i])
 
 

@@ -81,6 +81,7 @@ from seamanip.dynamics.kernels import (
     stick_slip_solve,
 )
 from seamanip.tether import kernels as tk
+from seamanip.tether.splash_zone import sample_nodes_kernel
 from seamanip.vehicles.kernels import (
     H_M,
     H_STILL,
@@ -686,11 +687,25 @@ def _tether_winch_cycle(tpar, N, m, wp, Rd, y0, w0, m_sub, h, top, p0, v0, a0, c
     return True
 
 
+#: :func:`run_multirate`'s last five arguments for a fixed top in still water, no log
+NO_CHAIN = (np.zeros((0, 4, 3)), np.zeros((0, 6)), np.inf, 0.0, np.zeros((0, 8)))
+
+
+@nb.njit(cache=True)
+def _log_loads(res, row, k):  # noqa: ANN001, ANN202
+    """End loads of a tether stretch (``res`` of ``rk4_stretch``) into ``row[k::2]``."""
+    row[k] = res[15]
+    row[2 + k] = math.sqrt(res[10] * res[10] + res[11] * res[11] + res[12] * res[12])
+    row[4 + k] = res[13]
+    row[6 + k] = res[14]
+
+
 @nb.njit(cache=True)
 def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, sp: Array,
                   locked: Array, wp: Array, tpar: Array, x0: Array, n_steps: int, H: float,
                   per_out: int, courant: float, winch_subcycle: bool, U: Array, QR: Array,
-                  X_out: Array, V_in: Array, hold_V: bool) -> tuple[int, int, int, int]:
+                  X_out: Array, V_in: Array, hold_V: bool, TOPC: Array, W: Array,
+                  wdepth: float, t_start: float, LOG: Array) -> tuple[int, int, int, int]:
     """``n_steps`` macro steps of the multirate scheme in one compiled call.
 
     The scheme of ``rov_system.simulate(..., method="multirate")`` (module docstring):
@@ -733,6 +748,22 @@ def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, 
         Hold ``V_in`` instead of running the servo; the servo-integrator entries of the
         state are then integrated by RK4 like the rest (as ``rov_system.evaluate`` with a
         given voltage).
+    TOPC : ndarray (n_steps, 4, 3) or (0, 4, 3)
+        A moving tether top (a crane tip): per macro step the cubic of its NED position in
+        the local time ``s`` (rows ``c0..c3``, :meth:`seamanip.systems.ship_rov_chain.
+        TopMotion.coefficients`); no rows: the fixed top of the pack.
+    W : ndarray (M, 6)
+        Incident waves on the tether (:meth:`seamanip.tether.splash_zone.WaveField.packed`;
+        no rows: still water), sampled at the nodes per macro step
+        (:class:`~seamanip.tether.splash_zone.SampledWaves`, the chain's scheme).
+    wdepth : float
+        Water depth of the waves [m].
+    t_start : float
+        Absolute time of the first step [s] (the waves' clock).
+    LOG : ndarray (n_steps, 8) or (0, 8)
+        Filled per macro step (if it has rows) with the tether's end loads at ``H/2`` and
+        ``H``: ``|F_0|`` (top end load), ``|F_N|`` (vehicle end load), first and last
+        segment tensions [N], each pair (half, end).
 
     Returns
     -------
@@ -793,6 +824,17 @@ def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, 
     yw = np.empty(size - nm)
     xw = np.empty(3)
     the = np.empty(2)
+    moving = TOPC.shape[0] > 0
+    waves = W.shape[0] > 0
+    logging = LOG.shape[0] > 0
+    tpos = np.empty(3)
+    for a in range(3):
+        tpos[a] = sp[S_TOP + a]
+    K = np.empty((2 if waves else 0, Nseg + 1, 7))
+    rn = np.empty((Nseg + 1, 3))
+    vn = np.empty((Nseg + 1, 3))
+    tfree = tether and tpar[tk.P_FREE] > 0.5
+    tc = topc
     n_rhs = 0
     n_teth = 0
     n_out = 0
@@ -818,8 +860,19 @@ def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, 
             for a in range(3):
                 p_a[a] = x[a] + (R[a, 0] * r_T[0] + R[a, 1] * r_T[1] + R[a, 2] * r_T[2])
                 v_a[a] = R[a, 0] * vp[0] + R[a, 1] * vp[1] + R[a, 2] * vp[2]
-            tk.rhs_end(tpar, Nseg, mfree, x[nm:], topc[0], tv, p_a, v_a, cur, Lw, Lwd, dy,
-                       ends)
+            if moving:
+                tc = TOPC[step]
+                for a in range(3):
+                    tpos[a] = tc[0, a]
+                    tv[a] = tc[1, a]
+            if waves:
+                tk.fill_nodes(x[nm:], Nseg, mfree, tfree, tpos, tv, p_a, v_a, rn, vn)
+                sample_nodes_kernel(W, wdepth, t_start + step * H, H, rn, vn, K)
+                tk.rhs_end_sampled(tpar, Nseg, mfree, x[nm:], tpos, tv, p_a, v_a, cur, Lw,
+                                   Lwd, dy, ends, K, 0.0)
+            else:
+                tk.rhs_end(tpar, Nseg, mfree, x[nm:], tpos, tv, p_a, v_a, cur, Lw, Lwd, dy,
+                           ends)
             for a in range(3):
                 F0[a] = ends[3 + a]
                 for b in range(3):
@@ -864,20 +917,33 @@ def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, 
                 Te = the[1]
                 n_teth += m_sub
         if tether and not (winch and winch_subcycle):
-            yh, ok = tk.rk4_stretch(tpar, Nseg, mfree, x[nm:], 0.0, half, h, topc, botc, lenc,
-                                    cur, res)
+            if waves:
+                yh, ok = tk.rk4_stretch_sampled(tpar, Nseg, mfree, x[nm:], 0.0, half, h, tc,
+                                                botc, lenc, cur, res, K, H)
+            else:
+                yh, ok = tk.rk4_stretch(tpar, Nseg, mfree, x[nm:], 0.0, half, h, tc, botc,
+                                        lenc, cur, res)
             if not ok:
                 return 200, step, n_rhs, n_teth
             for a in range(3):
                 Fh[a] = res[10 + a]
             Th = res[13]
-            y_new, ok = tk.rk4_stretch(tpar, Nseg, mfree, yh, half * h, m_sub - half, h, topc,
-                                       botc, lenc, cur, res)
+            if logging:
+                _log_loads(res, LOG[step], 0)
+            if waves:
+                y_new, ok = tk.rk4_stretch_sampled(tpar, Nseg, mfree, yh, half * h,
+                                                   m_sub - half, h, tc, botc, lenc, cur, res,
+                                                   K, H)
+            else:
+                y_new, ok = tk.rk4_stretch(tpar, Nseg, mfree, yh, half * h, m_sub - half, h,
+                                           tc, botc, lenc, cur, res)
             if not ok:
                 return 200, step, n_rhs, n_teth
             for a in range(3):
                 Fe[a] = res[10 + a]
             Te = res[13]
+            if logging:
+                _log_loads(res, LOG[step], 1)
             n_teth += m_sub
         t_half = j0 + 1
         for a in range(nm):
@@ -981,7 +1047,7 @@ def simulate_multirate(system: Any, x0: Array, commands: Any, t_end: float, *,
     st, done, n_rhs, n_teth = run_multirate(*pk.loop_args, x0, n_steps, float(macro_step),
                                             per_out, float(tether_courant),
                                             bool(winch_subcycle), U, QR, X[1:],
-                                            np.zeros(system.rmp.n), False)
+                                            np.zeros(system.rmp.n), False, *NO_CHAIN)
     if st != 0:
         t_fail = done * macro_step
         if st < 100:
@@ -1047,7 +1113,7 @@ def ensure_loaded(pk: CoupledPack, size: int, notify: Any = None) -> bool:
     n = pk.chain.shape[0]
     run_multirate(*pk.loop_args, np.zeros(size), 0, 0.01, 1, 1.0, False,
                   np.zeros((1, pk.tp.shape[0])), np.zeros((1, 3, n)), np.zeros((0, size)),
-                  np.zeros(n), False)
+                  np.zeros(n), False, *NO_CHAIN)
     _LOADED.add(key)
     return compiling
 
