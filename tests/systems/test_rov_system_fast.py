@@ -178,3 +178,40 @@ def test_decompose_many_compiled_equals_reference(case2):
         scale = max(float(np.max(np.abs(b[k].astype(float)))), 1e-300)
         assert np.max(np.abs(a[k].astype(float) - b[k].astype(float))) <= 1e-10 * scale, k
     assert np.max(np.abs(a["T_G"])) > 1.0 and np.max(a["tether_tension_bottom"]) > 1.0
+
+
+def test_tool_pose_equals_forward_kinematics():
+    from seamanip.kinematics.chain import forward_kinematics
+    from seamanip.systems.rmp import paper000_rmp
+    from seamanip.systems.rov_plant import tool_pose
+
+    chain = paper000_rmp().chain
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = rng.uniform(-3, 3, chain.n)
+        np.testing.assert_allclose(tool_pose(chain, q), forward_kinematics(chain, q).tool,
+                                   rtol=0, atol=1e-14)
+
+
+def test_compiled_signals_equal_the_reference():
+    from seamanip import frames as fr
+    from seamanip.systems import rov_system as rs
+    from seamanip.systems.rov_plant import rov_outputs, rov_outputs_reference
+
+    s = rs.paper000_system(tether=True, lock_roll_trim=False, winch=True)
+    rng = np.random.default_rng(11)
+    x = rs.initial_state(s, (1.0, 2.0, 30.0), (0.1, -0.2, 2.5))
+    L = s.layout
+    cases = 0
+    for k in range(40):
+        xx = x + rng.normal(scale=0.5, size=x.size)
+        if k % 4 == 0:  # a negative scalar part, an unnormalised quaternion
+            xx[L.quat] = -2.0 * fr.rpy_to_quat(rng.uniform(-3, 3, 3))
+        if k == 5:  # gimbal lock of the hull
+            xx[L.quat] = fr.rpy_to_quat([0.3, np.pi / 2, 0.2])
+        a, b = rov_outputs(s, xx), rov_outputs_reference(s, xx)
+        assert set(a) == set(b)
+        for name in b:
+            np.testing.assert_allclose(a[name], b[name], rtol=0, atol=1e-13, err_msg=name)
+        cases += 1
+    assert cases == 40

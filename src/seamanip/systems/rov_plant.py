@@ -40,7 +40,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seamanip import frames as fr
-from seamanip.kinematics.chain import forward_kinematics
 from seamanip.sim import multirate as mr
 from seamanip.sim.stability import StepBound, rk4_step_bound
 from seamanip.sim.system import Block, Input, StateLayout
@@ -54,6 +53,45 @@ __all__ = ["RovPlant", "rov_outputs"]
 
 def rov_outputs(system: rs.ROVSystem, x: ArrayLike) -> dict[str, Array]:
     """True signals of the assembled system at state ``x`` (what sensors can measure).
+
+    Computed in one compiled call (:func:`seamanip.systems.signal_kernels.rov_signals`;
+    the numpy reference is :func:`rov_outputs_reference`, tested equal to 1e-14).
+
+    Parameters
+    ----------
+    system : ROVSystem
+        The assembled hull + platform (+ tether) system.
+    x : array_like
+        Its state vector (layout :attr:`ROVSystem.layout`).
+
+    Returns
+    -------
+    dict
+        ``hull_quat, hull_rpy (= "rpy"), hull_rate (body), position_ned, q, qd,
+        camera_quat, camera_rpy`` (ZYX of the camera axes X optical / Y up / Z starboard in
+        NED), ``camera_position`` (NED).
+    """
+    from seamanip.dynamics.kernels import pack_chain
+    from seamanip.systems.signal_kernels import rov_signals
+
+    L = system.layout
+    chain = system.rmp.chain
+    n = chain.n
+    x = np.ascontiguousarray(x, dtype=float)
+    out = np.empty(23 + 2 * n)
+    rov_signals(pack_chain(chain), np.ascontiguousarray(chain.tool, dtype=float), x,
+                L.pos.start, L.quat.start, L.nu.start, L.q.start, L.qd.start, out)
+    rpy = out[4:7]
+    return {"hull_quat": out[0:4], "hull_rpy": rpy, "rpy": rpy, "hull_rate": out[7:10],
+            "position_ned": out[10:13], "q": out[23:23 + n], "qd": out[23 + n:],
+            "camera_quat": out[13:17], "camera_rpy": out[17:20],
+            "camera_position": out[20:23]}
+
+
+def rov_outputs_reference(system: rs.ROVSystem, x: ArrayLike) -> dict[str, Array]:
+    """Numpy reference of :func:`rov_outputs` (the same signals; tested equal).
+
+    True signals of the assembled system at state ``x`` (what sensors can measure).
 
     Parameters
     ----------
@@ -74,13 +112,50 @@ def rov_outputs(system: rs.ROVSystem, x: ArrayLike) -> dict[str, Array]:
     qt = fr.quat_normalize(x[L.quat])
     R = fr.quat_to_matrix(qt)
     q = x[L.q]
-    T = forward_kinematics(system.rmp.chain, q).tool
+    T = tool_pose(system.rmp.chain, q)
     Rc = R @ T[:3, :3]
     rpy = fr.matrix_to_rpy(R)
     return {"hull_quat": qt, "hull_rpy": rpy, "rpy": rpy, "hull_rate": x[L.nu][3:].copy(),
             "position_ned": x[L.pos].copy(), "q": q.copy(), "qd": x[L.qd].copy(),
             "camera_quat": fr.matrix_to_quat(Rc), "camera_rpy": fr.matrix_to_rpy(Rc),
             "camera_position": x[L.pos] + R @ T[:3, 3]}
+
+
+def tool_pose(chain: Any, q: ArrayLike) -> Array:
+    """The tool's pose in the chain's base frame at one joint vector (4 x 4).
+
+    :func:`seamanip.kinematics.chain.forward_kinematics`'s ``tool`` for a single sample,
+    through the compiled link poses :func:`seamanip.dynamics.kernels.joint_poses` (the
+    generic function broadcasts over batches and costs ~0.3 ms per call; this ~20 us),
+    tested equal to 1e-14.
+
+    Parameters
+    ----------
+    chain : Chain
+        The kinematic chain.
+    q : array_like (n,)
+        Joint positions [rad or m].
+
+    Returns
+    -------
+    ndarray (4, 4)
+    """
+    from seamanip.dynamics.kernels import joint_poses, pack_chain
+
+    cp = pack_chain(chain)
+    n = cp.shape[0]
+    Rs = np.empty((n, 3, 3))
+    ps = np.empty((n, 3))
+    joint_poses(cp, np.ascontiguousarray(q, dtype=float), Rs, ps)
+    Rc = np.eye(3)
+    pc = np.zeros(3)
+    for i in range(n):  # the base transform is folded into the first joint's constants
+        pc = pc + Rc @ ps[i]
+        Rc = Rc @ Rs[i]
+    T = np.eye(4)
+    T[:3, :3] = Rc
+    T[:3, 3] = pc
+    return T @ chain.tool
 
 
 def _named_layout(system: rs.ROVSystem) -> StateLayout:
