@@ -440,7 +440,7 @@ def _dataset(cfg: Config, vm: rv.RovModel, winch: Winch, runr):
     M_T = np.cross(vm.rov.tether_point, F_T)
     rpy = frames.quat_to_rpy(X[:, 3:7])
     n_nodes = runr.nodes.shape[1]
-    u = np.array(cfg.control.u, dtype=float)
+    u = np.array(cfg.control.thruster_signals, dtype=float)
     r_T = vm.rov.tether_point[None, :]
     load = dict(zip(t.tolist(), runr.bottom_force, strict=True))
     vo = rv.outputs(vm, t, X.T, lambda tt: rv.RovInputs(u=u, load_points=r_T,
