@@ -78,3 +78,29 @@ def test_force_does_not_take_over_a_users_directory(tmp_path, cluster):
         with pytest.raises(ScenarioError, match="not a sweep directory"):
             run_sweep(p, user, scheduler=cluster, force=force)
     assert sorted(q.name for q in user.iterdir()) == ["thesis.tex"]
+
+
+def test_stored_case_declaring_800_MB_is_recomputed_not_loaded(tmp_path, cluster):
+    """A stored case's results.nc of a few KB whose variable declares 800 MB (a file
+    crafted or damaged in the sweep directory) is treated as damaged on resume: recomputed
+    (it used to count as stored, and was then left out of the combined files on every
+    rerun), never loaded."""
+    import h5netcdf
+
+    p = plan(tmp_path)
+    out = tmp_path / "o"
+    assert run_sweep(p, out, scheduler=cluster)["n_computed"] == 3
+    b = out / "cases" / p.cases[1].case_id
+    (b / "results.nc").unlink()
+    with h5netcdf.File(b / "results.nc", "w") as f:
+        f.dimensions = {"time": 100_000_000}
+        v = f.create_variable("x", ("time",), float, chunks=(1_000_000,), compression="gzip")
+        v.attrs.update({"long_name": "x", "units": "m"})
+        f.attrs["case_id"] = p.cases[1].case_id
+    assert os.path.getsize(b / "results.nc") < 20_000
+    logs = []
+    rep = run_sweep(p, out, scheduler=cluster, log=logs.append)
+    assert (rep["n_reused"], rep["n_computed"], rep["n_failed"]) == (2, 1, 0), rep
+    assert sum("recomputing" in m for m in logs) == 1
+    assert read_netcdf(b / "results.nc").sizes["time"] == 201
+    assert int(read_netcdf(out / "sweep.nc")["stored"].sum()) == 3

@@ -457,7 +457,13 @@ def _read_summary(f: Path) -> dict[str, Any] | None:
 
 
 def _results_ok(f: Path) -> bool:
-    """True if ``f`` is a complete HDF5 file (a truncated one fails to open)."""
+    """True if ``f`` is a complete HDF5 file within the bounds of untrusted results.
+
+    A truncated file fails to open; a small file whose variables declare more than
+    :func:`~seamanip.scenarios.output.open_results` would load (``min(
+    MAX_RESULTS_DECLARED_BYTES, MAX_EXPANSION x size + 64 MiB)``) is refused too, so
+    that it is recomputed instead of being kept as a stored case that nothing can read.
+    """
     try:
         if not f.is_file() or f.stat().st_size > output.MAX_RESULTS_FILE_BYTES:
             return False
@@ -466,9 +472,19 @@ def _results_ok(f: Path) -> bool:
                 return False
         import h5py
 
+        limit = min(output.MAX_RESULTS_DECLARED_BYTES,
+                    output.MAX_EXPANSION * f.stat().st_size + 64 * 1024**2)
         with h5py.File(f, "r") as h:
             h.attrs.get("case_id")
-        return True
+            declared = 0
+
+            def add(_name: str, obj: object) -> None:
+                nonlocal declared
+                if isinstance(obj, h5py.Dataset):
+                    declared += math.prod(obj.shape or ()) * max(obj.dtype.itemsize, 1)
+
+            h.visititems(add)
+        return declared <= limit
     except Exception:  # noqa: BLE001  (h5py raises several types on damaged files)
         return False
 
