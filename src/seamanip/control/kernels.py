@@ -45,7 +45,14 @@ v_stribeck``, columns ``D_*``); the controller's constants in a float vector
 vector (``S_*``, :func:`new_state`) that :func:`stabiliser_step` updates in place; the
 measurements in one contiguous vector ``hull_quat (4), hull_rate (3), q (n), qd (n),
 camera_position (3)`` (:func:`measurement_size`). The first call compiles (or loads from
-numba's on-disk cache); :func:`ensure_loaded` makes that call before a timed run.
+numba's on-disk cache); :func:`ensure_loaded` makes that call before a timed run
+(:class:`~seamanip.control.stabilise.CameraStabiliser` calls it when it is built, so the
+first sample of a run is never a compile). Numba keys the cached machine code of
+:func:`stabiliser_step` by this file alone (a documented limitation of its cache): the
+functions it takes from :mod:`seamanip.dynamics.kernels` are compiled into it, and a change
+there is picked up only when this file changes or its ``__pycache__/kernels.*.nb[ic]``
+entries are deleted. The differential tests compare against the numpy reference, which
+does not use those kernels, so a stale entry would show there.
 """
 
 from __future__ import annotations

@@ -535,7 +535,8 @@ def build(cfg: Config):  # noqa: ANN201
         c = cfg.camera
         controllers.append(CameraStabiliser(system, rate_hz=c.rate_hz, kp=c.kp_V_rad,
                                             kd=c.kd_V_s_rad, mode="point",
-                                            target_point=target, name="camera"))
+                                            target_point=target, name="camera",
+                                            implementation=s.implementation))
         sensors += [Sensor("hull_quat", noise_std=5e-4), Sensor("hull_rate", noise_std=2e-3),
                     Sensor("q", resolution=2 * np.pi / 2**14), Sensor("qd", noise_std=2e-3),
                     Sensor("camera_position", noise_std=0.01)]
