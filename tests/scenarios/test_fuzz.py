@@ -337,6 +337,10 @@ CORPUS = {
         'kind = "rov_tether_payout"\n[winch]\ndrum_inertia_kg_m2 = 50.0\n'
         '[simulation]\nduration_s = 1.0\nstep_s = 0.03\n',
         ["simulation.step_s", "thruster motors", "step_s <= 0.0181 s"]),
+    "assembly_step_above_stable_step": (
+        _SCEN("assembly_bluerov2_arm").replace("step_s = 0.0025", "step_s = 0.05"),
+        ["simulation.step_s", "stable RK4 step (the thrusters mode", "got 0.05",
+         "allowed: <= 0.003893 s"]),
     "inertia_100_1_1_assembly_link": (
         _SCEN("assembly_bluerov2_arm").replace("inertia_kg_m2 = [2e-4, 9.5e-3, 9.5e-3]",
                                                "inertia_kg_m2 = [100.0, 1.0, 1.0]"),

@@ -27,6 +27,27 @@ def headless_pyplot() -> ModuleType:
     return plt
 
 
+def step_refusal(bound: float, what: str = "") -> tuple[str, str]:
+    """The message and the allowed values of a fixed step above a system's stable step.
+
+    One wording for ``seamanip check`` (a kind's ``check_inputs``) and for the run loop's
+    refusal (:func:`run_loop`), so that both print the same line.
+
+    Parameters
+    ----------
+    bound : float
+        ``system.max_stable_step()`` [s].
+    what : str
+        ``system.stability_limit()``: the mode that sets it.
+
+    Returns
+    -------
+    message, allowed : str
+    """
+    why = f" ({what})" if what else ""
+    return f"step above the system's stable RK4 step{why}", f"<= {bound:.4g} s"
+
+
 def run_loop(system: Any, x0: Any, t_end: float, ctx: Any, to_dataset: Any, *,
              step_field: str | None = None, step_value: float | None = None,
              **options: Any) -> Any:
@@ -85,9 +106,8 @@ def run_loop(system: Any, x0: Any, t_end: float, ctx: Any, to_dataset: Any, *,
                          "checkpoint_wall_s": run.checkpoint_wall_s})
         return run
     except StepTooLargeError as e:
-        raise SimulationError(str(e), step_field, value=step_value,
-                              allowed=f"<= {e.bound:.4g} s" + (f" ({e.what})" if e.what
-                                                                else "")) from None
+        message, allowed = step_refusal(e.bound, e.what)
+        raise SimulationError(message, step_field, value=step_value, allowed=allowed) from None
     except SimulationDivergedError as e:
         part = e.partial
         raise SimulationError(

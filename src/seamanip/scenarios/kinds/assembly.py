@@ -621,6 +621,49 @@ def build_vehicle(cfg: Config, base_dir=None):
     return plant, x0, controllers, sensors
 
 
+def check_inputs(cfg: Config, scenario_path: object = None) -> None:
+    """What ``run`` would refuse before its first step (``seamanip check`` runs this).
+
+    For a vehicle with the multirate loop: the vehicle plant is built (the model files it
+    names read, the tether's static shape solved, as ``run`` does) and
+    ``simulation.step_s`` is compared with its ``max_stable_step()``, the bound the run
+    loop would refuse it with (the same line). A ship's chain is not built here: its
+    plant needs the ship's Cummins motion over the lead-in (seconds), so its step is
+    refused when the run starts.
+
+    Parameters
+    ----------
+    cfg : Config
+        The validated scenario.
+    scenario_path : Path, optional
+        The scenario file (model files are relative to its directory).
+
+    Raises
+    ------
+    ScenarioInputError
+        Naming ``simulation.step_s`` and the bound, or the field of a model file or the
+        tether that ``run`` would name.
+    """
+    from pathlib import Path
+
+    from seamanip.scenarios.base import ScenarioInputError
+    from seamanip.scenarios.kinds._common import step_refusal
+
+    s = cfg.simulation
+    if s.method != "multirate" or any(b.type == "ship" for b in cfg.bodies):
+        return
+    base_dir = None if scenario_path is None else Path(str(scenario_path)).parent
+    try:
+        plant = build_vehicle(cfg, base_dir)[0]
+    except FileNotFoundError:  # a model file: reported by run with its field
+        return
+    bound = float(plant.max_stable_step())
+    if s.step_s > bound * (1 + 1e-12):
+        message, allowed = step_refusal(bound, plant.stability_limit())
+        raise ScenarioInputError(message, "simulation.step_s", value=s.step_s,
+                                 allowed=allowed)
+
+
 def _autopilot(cs: ControllerSpec, veh, rho: float):
     from seamanip.control.autopilots import heading_depth_autopilot
 
