@@ -337,6 +337,10 @@ CORPUS = {
         'kind = "rov_tether_payout"\n[winch]\ndrum_inertia_kg_m2 = 50.0\n'
         '[simulation]\nduration_s = 1.0\nstep_s = 0.03\n',
         ["simulation.step_s", "thruster motors", "step_s <= 0.0181 s"]),
+    "rov_vehicle_rk4_step_above_stable_step": (
+        'kind = "rov_vehicle"\n[simulation]\nmethod = "rk4"\nstep_s = 0.1\n',
+        ["simulation.step_s", "stable RK4 step (the thrusters mode", "got 0.1",
+         "allowed: <= 0.0181 s"]),
     "assembly_step_above_stable_step": (
         _SCEN("assembly_bluerov2_arm").replace("step_s = 0.0025", "step_s = 0.05"),
         ["simulation.step_s", "stable RK4 step (the thrusters mode", "got 0.05",

@@ -362,6 +362,44 @@ def _dataset(model: rv.RovModel, run, u0: np.ndarray):
     )
 
 
+def check_inputs(cfg: Config, scenario_path: object = None) -> None:
+    """An ``rk4`` step above the vehicle's stable step (``seamanip check`` runs this).
+
+    The bound is the plant's ``max_stable_step()`` at the initial state with the
+    thruster signals held (RK4's real-axis bound of its stiffest mode, the thruster
+    motors' for the catalogue vehicles), the bound the run loop refuses the step with;
+    the same line is printed by ``check`` and ``run``.
+
+    Parameters
+    ----------
+    cfg : Config
+        The validated scenario.
+    scenario_path : Path, optional
+        Unused (the vehicle comes from the catalogue).
+
+    Raises
+    ------
+    ScenarioInputError
+        Naming ``simulation.step_s``, the mode and the bound.
+    """
+    from seamanip.scenarios.base import ScenarioInputError
+    from seamanip.scenarios.kinds._common import step_refusal
+    from seamanip.vehicles.plant import VehiclePlant
+
+    s, ini = cfg.simulation, cfg.initial
+    if s.method != "rk4":
+        return
+    model = build_model(cfg)
+    x = rv.initial_state(model, position=ini.position_ned_m, rpy=np.deg2rad(ini.rpy_deg),
+                         nu=ini.nu)
+    plant = VehiclePlant(model, np.array(cfg.control.thruster_signals, dtype=float), x_ref=x)
+    bound = float(plant.max_stable_step())
+    if s.step_s > bound * (1 + 1e-12):
+        message, allowed = step_refusal(bound, plant.stability_limit())
+        raise ScenarioInputError(message, "simulation.step_s", value=s.step_s,
+                                 allowed=allowed)
+
+
 def run(cfg: Config, ctx: RunContext) -> RunResult:
     """Simulate the vehicle and summarise the motion.
 
