@@ -217,6 +217,25 @@ def test_samples_it_cannot_compute_go_to_the_reference(system):
             assert np.abs(a["V_joint"] - b["V_joint"]).max() < 1e-12
 
 
+def test_fast_controller_copies_and_pickles(system):
+    # a run can copy or ship its controllers (sweeps, run twice): the copy continues the
+    # same sequence
+    import copy
+    import pickle
+
+    rng = np.random.default_rng(8)
+    a = CameraStabiliser(system, mode="point", target_point=(20.0, 5.0, 35.0))
+    a.reset()
+    ms = [_measurements(rng, _random_rotation(rng), rng.uniform(-0.3, 0.3, 3),
+                        np.array([0.0, 1.0, 30.0])) for _ in range(4)]
+    a.step(0.0, ms[0])
+    copies = [copy.deepcopy(a), pickle.loads(pickle.dumps(a))]
+    for m in ms[1:]:
+        want = a.step(0.0, m)["V_joint"]
+        for b in copies:
+            assert np.array_equal(b.step(0.0, m)["V_joint"], want)
+
+
 def test_implementation_is_checked(system):
     with pytest.raises(ValueError, match="implementation"):
         CameraStabiliser(system, implementation="numba")

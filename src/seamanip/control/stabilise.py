@@ -42,6 +42,7 @@ step (:class:`seamanip.systems.rov_plant.RovPlant`), with sensors from
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -65,6 +66,14 @@ __all__ = [
     "simulate_rov_system",
     "RovSystemRun",
 ]
+
+
+@functools.cache
+def _kernels() -> Any:
+    """:mod:`seamanip.control.kernels` (numba), imported with the first fast controller."""
+    from seamanip.control import kernels
+
+    return kernels
 
 
 def rotation_error(R_a: ArrayLike, R_b: ArrayLike) -> Array:
@@ -258,8 +267,9 @@ class CameraStabiliser:
         self._vs = np.array([x.friction.v_stribeck for x in d])
 
     def _init_fast(self) -> None:
-        from seamanip.control import kernels as ck
         from seamanip.dynamics.kernels import pack_chain
+
+        ck = _kernels()
 
         chain = self.system.rmp.chain
         n = chain.n
@@ -267,7 +277,6 @@ class CameraStabiliser:
             raise ValueError(f"CameraStabiliser: implementation 'fast' needs a 3-joint "
                              f"platform; the chain {chain.name!r} has {n} joints (use "
                              "'reference').")
-        self._ck = ck
         self._cp = pack_chain(chain)
         self._Rtool = np.ascontiguousarray(np.asarray(chain.tool, float)[:3, :3])
         self._dp = ck.pack_drives(self.system.rmp.drives)
@@ -280,6 +289,7 @@ class CameraStabiliser:
         self._m = np.zeros(ck.measurement_size(n))
         self._slices = (slice(0, 4), slice(4, 7), slice(7, 7 + n), slice(7 + n, 7 + 2 * n),
                         slice(7 + 2 * n, 10 + 2 * n))
+        self._reads_camera = self.mode == "point" and not self.lock
         ck.ensure_loaded(self._cp)
 
     def reset(self) -> None:
@@ -289,17 +299,17 @@ class CameraStabiliser:
         self._qd_prev = None
         self.n_ik_failures = 0
         if self.implementation == "fast":
-            self._st = self._ck.new_state(self.system.rmp.chain.n, self._Rd)
+            self._st = _kernels().new_state(self.system.rmp.chain.n, self._Rd)
 
     def _step_fast(self, m: Mapping[str, Array]) -> dict[str, Array]:
-        ck = self._ck
+        ck = _kernels()
         buf = self._m
         s_quat, s_rate, s_q, s_qd, s_cam = self._slices
         buf[s_quat] = m["hull_quat"]
         buf[s_rate] = m["hull_rate"]
         buf[s_q] = m["q"]
         buf[s_qd] = m["qd"]
-        if self._par[ck.P_POINT] > 0.5 and not self.lock:
+        if self._reads_camera:
             buf[s_cam] = m["camera_position"]
         out = np.empty((3, 3))
         code = ck.stabiliser_step(self._cp, self._Rtool, self._dp, self._par, self._st, buf,
@@ -311,7 +321,7 @@ class CameraStabiliser:
 
     def _reference_sample(self, m: Mapping[str, Array]) -> dict[str, Array]:
         """The reference code on the fast path's state (its errors, its NaNs)."""
-        ck, st, n = self._ck, self._st, self.system.rmp.chain.n
+        ck, st, n = _kernels(), self._st, self.system.rmp.chain.n
         self._Rd = st[ck.S_RD:ck.S_RD + 9].reshape(3, 3).copy() if st[ck.S_HAVE_RD] else None
         self._qd_prev = st[ck.S_Q:ck.S_Q + n].copy() if st[ck.S_HAVE_Q] else None
         try:
