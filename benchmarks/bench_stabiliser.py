@@ -7,7 +7,7 @@ rate feed-forward, ``look_at_rotation``, ``rnea``) and ``"fast"`` (one numba cal
 ``seamanip.control.kernels.stabiliser_step``), on the same sequence of measurements: a hull
 turning by small random steps (and a few larger jumps), encoder angles near the last
 demand, noisy rates; modes hold, point and locked. Each call is timed alone
-(``time.perf_counter``); the printout is the median per call, the ratio, and the largest
+(CPU time of the process); the printout is the median per call, the ratio, and the largest
 difference between the two implementations' outputs over the sequence. For scale: the
 other controllers of the ship -> ROV chain (its station-keeping autopilot, 10 Hz, and the
 winch speed controller, 100 Hz) timed the same way.
@@ -48,18 +48,24 @@ def measurements(n: int, seed: int = 0) -> list[dict[str, np.ndarray]]:
     return out
 
 
-def per_call(ctrl, ms, repeats: int, dt: float) -> tuple[float, list]:
-    """Median seconds per ``step`` over ``repeats`` passes of ``ms``; the last pass's outputs."""
-    times, outs = [], []
+def per_call(ctrl, ms, repeats: int, dt: float) -> tuple[float, float, list]:
+    """Median CPU and wall seconds per ``step`` over ``repeats`` passes of ``ms``.
+
+    CPU time of the process (``time.process_time``) is what other jobs on a shared machine
+    inflate least; the wall clock is given beside it. Returns also the last pass's outputs.
+    """
+    cpu, wall, outs = [], [], []
     for _ in range(repeats):
         ctrl.reset()
         outs = []
         for k, m in enumerate(ms):
-            c = time.perf_counter()
+            w = time.perf_counter()
+            c = time.process_time()
             o = ctrl.step(k * dt, m)
-            times.append(time.perf_counter() - c)
+            cpu.append(time.process_time() - c)
+            wall.append(time.perf_counter() - w)
             outs.append(o)
-    return statistics.median(times), outs
+    return statistics.median(cpu), statistics.median(wall), outs
 
 
 def stabiliser(samples: int, repeats: int) -> None:
@@ -71,14 +77,15 @@ def stabiliser(samples: int, repeats: int) -> None:
         ref = CameraStabiliser(system, implementation="reference", **kw)
         fast = CameraStabiliser(system, implementation="fast", **kw)  # loads the kernel
         per_call(fast, ms[:5], 1, 0.02)  # first calls outside the timing
-        t_ref, o_ref = per_call(ref, ms, max(1, repeats // 5), 0.02)
-        t_fast, o_fast = per_call(fast, ms, repeats, 0.02)
+        t_ref, w_ref, o_ref = per_call(ref, ms, max(1, repeats // 5), 0.02)
+        t_fast, w_fast, o_fast = per_call(fast, ms, repeats, 0.02)
         diff = max(float(np.abs(np.asarray(a[k]) - b[k]).max())
                    for a, b in zip(o_fast, o_ref, strict=True) for k in b)
         ratio = t_ref / t_fast
         RESULT[f"stabiliser_{name}_reference_over_fast"] = ratio
-        print(f"stabiliser {name:6s}: reference {t_ref * 1e6:8.1f} us/call, fast "
-              f"{t_fast * 1e6:6.1f} us/call, ratio {ratio:6.1f}; max |diff| {diff:.1e} "
+        print(f"stabiliser {name:6s}: reference {t_ref * 1e6:8.1f} us/call CPU "
+              f"({w_ref * 1e6:.1f} wall), fast {t_fast * 1e6:6.1f} us/call CPU "
+              f"({w_fast * 1e6:.1f} wall), ratio {ratio:6.1f}; max |diff| {diff:.1e} "
               f"(IK failures {ref.n_ik_failures} / {fast.n_ik_failures})")
 
 
@@ -103,15 +110,16 @@ def other_controllers(repeats: int) -> None:
     rng = np.random.default_rng(1)
     ms = [{"position_ned": np.array([1.0, 0.0, 30.0]) + rng.normal(0, 0.2, 3),
            "rpy": np.array([0.0, 0.0, 0.3]) + rng.normal(0, 0.05, 3)} for _ in range(200)]
-    t_ap, _ = per_call(pilot, ms, repeats, 0.1)
+    t_ap, w_ap, _ = per_call(pilot, ms, repeats, 0.1)
     winch = WinchSpeedController(Winch(), ActiveHeaveCompensation(sample_time=0.01), 100.0,
                                  payout_speed=0.2, final_length=120.0)
     mw = [{"tip_velocity_z": np.array([v]), "winch_length": np.array([100.0 + 0.1 * v])}
           for v in rng.normal(0.0, 0.5, 200)]
-    t_w, _ = per_call(winch, mw, repeats, 0.01)
+    t_w, w_w, _ = per_call(winch, mw, repeats, 0.01)
     RESULT["autopilot_us"], RESULT["winch_us"] = t_ap * 1e6, t_w * 1e6
-    print(f"station-keeping autopilot (3 loops, 10 Hz): {t_ap * 1e6:.1f} us/call; winch speed "
-          f"controller (100 Hz): {t_w * 1e6:.1f} us/call")
+    print(f"station-keeping autopilot (3 loops, 10 Hz): {t_ap * 1e6:.1f} us/call CPU "
+          f"({w_ap * 1e6:.1f} wall); winch speed controller (100 Hz): {t_w * 1e6:.1f} us/call "
+          f"CPU ({w_w * 1e6:.1f} wall)")
 
 
 def main() -> None:
