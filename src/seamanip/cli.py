@@ -258,6 +258,9 @@ def _view(directory: Path, case: str | None, quiet: bool, rrd: bool = False) -> 
         return EXIT_USAGE
     if not quiet:
         print(f"wrote {o.path} ({o.size_bytes / 1e6:.2f} MB); open it in a browser")
+        if rrd:
+            print(f"wrote {o.path.with_suffix('.rrd')}; open it with the Rerun viewer "
+                  "(rerun FILE)")
     return EXIT_OK
 
 

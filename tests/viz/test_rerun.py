@@ -20,12 +20,14 @@ def test_without_rerun_sdk_one_line_exit_2(tmp_path, capsys, monkeypatch):
     assert (d / "replay.html").is_file() and not (d / "replay.rrd").exists()
 
 
-def test_rrd_is_a_valid_recording_with_the_scene(tmp_path):
+def test_rrd_is_a_valid_recording_with_the_scene(tmp_path, capsys):
     pytest.importorskip("rerun", reason="optional extra not installed: pip install "
                         "'seamanip[rerun]' to test the Rerun export")
     d = standard_run(tmp_path / "run", duration=2.0)
-    assert main(["view", str(d), "--rrd", "--quiet"]) == 0
+    capsys.readouterr()
+    assert main(["view", str(d), "--rrd"]) == 0
     rrd = d / "replay.rrd"
+    assert f"wrote {rrd}" in capsys.readouterr().out  # the user is told where it is
     assert rrd.stat().st_size > 10_000
     v = subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(rrd)],
                        capture_output=True, text=True, timeout=120)
