@@ -156,10 +156,9 @@ class ThrusterMap:
             Commands ``u`` (inverse of the tabulated steady-state thrust).
         """
         f = np.asarray(f, float)
-        out = np.empty_like(f)
-        for i, (xp, fp) in enumerate(self._tables):  # type: ignore[attr-defined]
-            out[i] = np.interp(f[i], xp, fp)
-        return np.clip(out, -1.0, 1.0)
+        # np.interp per thruster, then np.clip to [-1, 1] (min/max of each float: the same)
+        return np.array([min(max(float(np.interp(fi, xp, fp)), -1.0), 1.0)
+                         for fi, (xp, fp) in zip(f.tolist(), self._tables, strict=True)])  # type: ignore[attr-defined]
 
     def thrust_of(self, u: ArrayLike) -> Array:
         """Bollard thrust at commands ``u`` [N].
@@ -488,6 +487,20 @@ class AxisLoop:
 _AXES = ("north", "east", "down", "roll", "pitch", "heading")
 
 
+def _rpy_matrix(rpy: Array) -> Array:
+    """:func:`seamanip.frames.rpy_to_matrix` of one ``(3,)`` attitude, built from floats.
+
+    The same ``Rz(psi) @ Ry(theta) @ Rx(phi)`` with the same entries and products (so the
+    same bits), without the per-axis array set-up (a third of an autopilot sample).
+    """
+    c0, c1, c2 = np.cos(rpy).tolist()
+    s0, s1, s2 = np.sin(rpy).tolist()
+    Rx = np.array([[1.0, 0.0, 0.0], [0.0, c0, -s0], [0.0, s0, c0]])
+    Ry = np.array([[c1, 0.0, s1], [0.0, 1.0, 0.0], [-s1, 0.0, c1]])
+    Rz = np.array([[c2, -s2, 0.0], [s2, c2, 0.0], [0.0, 0.0, 1.0]])
+    return Rz @ Ry @ Rx
+
+
 @dataclass
 class Autopilot:
     """Heading / depth / station-keeping autopilot (a :class:`Controller`).
@@ -601,7 +614,7 @@ class Autopilot:
         """
         p = np.asarray(measurements["position_ned"], float)
         rpy = np.asarray(measurements["rpy"], float)
-        R = frames.rpy_to_matrix(rpy)
+        R = _rpy_matrix(rpy)
         idx = self._idx
         # per loop: (axis, PID, reference model or None, index in the NED force (0..2) or
         # in the moment (3..5), measurement)
