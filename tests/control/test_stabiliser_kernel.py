@@ -236,6 +236,17 @@ def test_fast_controller_copies_and_pickles(system):
             assert np.array_equal(b.step(0.0, m)["V_joint"], want)
 
 
+def test_gains_changed_before_a_reset_take_effect(system):
+    rng = np.random.default_rng(9)
+    fast = CameraStabiliser(system)
+    ref = CameraStabiliser(system, implementation="reference")
+    for c in (fast, ref):
+        c.kp, c.kd, c.rate_feedforward = 120.0, 0.7, False
+        c.reset()
+    m = _measurements(rng, _random_rotation(rng), rng.uniform(-0.3, 0.3, 3), np.zeros(3))
+    assert np.abs(fast.step(0.0, m)["V_joint"] - ref.step(0.0, m)["V_joint"]).max() < 1e-10
+
+
 def test_implementation_is_checked(system):
     with pytest.raises(ValueError, match="implementation"):
         CameraStabiliser(system, implementation="numba")

@@ -280,17 +280,20 @@ class CameraStabiliser:
         self._cp = pack_chain(chain)
         self._Rtool = np.ascontiguousarray(np.asarray(chain.tool, float)[:3, :3])
         self._dp = ck.pack_drives(self.system.rmp.drives)
-        g = float(self.system.gravity)
-        self._par = ck.pack_params(n, float(self.kp), float(self.kd), g, self.mode == "point",
-                                   bool(self.lock), bool(self.rate_feedforward),
-                                   bool(self.torque_feedforward), self.target_point,
-                                   self.q_lock)
+        self._pack_params()
         self._st = ck.new_state(n)
         self._m = np.zeros(ck.measurement_size(n))
         self._slices = (slice(0, 4), slice(4, 7), slice(7, 7 + n), slice(7 + n, 7 + 2 * n),
                         slice(7 + 2 * n, 10 + 2 * n))
-        self._reads_camera = self.mode == "point" and not self.lock
         ck.ensure_loaded(self._cp)
+
+    def _pack_params(self) -> None:
+        """Gains, modes and targets for the kernel (at construction and at every reset)."""
+        self._par = _kernels().pack_params(
+            self.system.rmp.chain.n, float(self.kp), float(self.kd), float(self.system.gravity),
+            self.mode == "point", bool(self.lock), bool(self.rate_feedforward),
+            bool(self.torque_feedforward), self.target_point, self.q_lock)
+        self._reads_camera = self.mode == "point" and not self.lock
 
     def reset(self) -> None:
         """Forget the captured target and the IK warm start."""
@@ -299,6 +302,7 @@ class CameraStabiliser:
         self._qd_prev = None
         self.n_ik_failures = 0
         if self.implementation == "fast":
+            self._pack_params()  # gains changed since construction take effect, as in the reference
             self._st = _kernels().new_state(self.system.rmp.chain.n, self._Rd)
 
     def _step_fast(self, m: Mapping[str, Array]) -> dict[str, Array]:
