@@ -26,6 +26,7 @@ computed from the blocks' own equations without the tether's static solve).
 
 from __future__ import annotations
 
+import functools
 from typing import Literal
 
 import numpy as np
@@ -211,18 +212,25 @@ def build(cfg: Config) -> tuple[rv.RovModel, TetherModel, Winch]:
         The surface winch.
     """
     rho = cfg.environment.rho_kg_m3
-    vm = rv.RovModel(cat.paper000_rov(rho=rho), env=rv.Environment(rho=rho),
-                     locked_dofs=tuple(cfg.vehicle.locked_dofs))
+    vm = _vehicle_model(cfg.vehicle, cfg.environment)
     t = cfg.tether
     line = LineProperties(diameter=t.diameter_m, mass_per_length=t.mass_per_length_kg_m,
                           EA=t.EA_N, damping_ratio=t.damping_ratio, Cd_n=t.Cd_normal,
                           Cd_t=t.Cd_tangential, Ca_n=t.Ca_normal, Ca_t=0.0)
     tm = winch_model(TetherModel(line=line, n_segments=t.segments, length=t.length_m,
                                  rho_water=rho))
-    w = cfg.winch
-    winch = Winch(gear_ratio=w.gear_ratio, drum_radius=w.drum_radius_m,
-                  drum_inertia=w.drum_inertia_kg_m2, omega_max=w.max_drum_speed_rad_s)
-    return vm, tm, winch
+    return vm, tm, _winch(cfg.winch)
+
+
+def _vehicle_model(vehicle: Vehicle, environment: Environment) -> rv.RovModel:
+    rho = environment.rho_kg_m3
+    return rv.RovModel(cat.paper000_rov(rho=rho), env=rv.Environment(rho=rho),
+                       locked_dofs=tuple(vehicle.locked_dofs))
+
+
+def _winch(w: WinchSection) -> Winch:
+    return Winch(gear_ratio=w.gear_ratio, drum_radius=w.drum_radius_m,
+                 drum_inertia=w.drum_inertia_kg_m2, omega_max=w.max_drum_speed_rad_s)
 
 
 def coupling_step_bound(cfg: Config) -> tuple[float, str, float]:
@@ -235,7 +243,8 @@ def coupling_step_bound(cfg: Config) -> tuple[float, str, float]:
     initial state with the thrusters' commands, the drum holding its target length with
     its loops unsaturated.
 
-    No static tether solve is needed (``seamanip check`` computes this in about 20 ms):
+    No static tether solve is needed (``seamanip check`` computes this in about 30 ms,
+    once per distinct vehicle, winch and start):
     the tether's tension enters the drum's equation only as an added torque ``R F_1``
     and the vehicle's only as an applied force, both held over a coupling step, so
     neither changes the Jacobian (measured on the shipped scenario: the drum's bound is
@@ -256,21 +265,34 @@ def coupling_step_bound(cfg: Config) -> tuple[float, str, float]:
     lam : float
         Its ``|lambda|`` [1/s].
     """
+    return _coupling_step_bound(cfg.vehicle, cfg.environment, cfg.winch,
+                                cfg.tether.length_m, cfg.initial, cfg.control)
+
+
+@functools.lru_cache(maxsize=256)
+def _coupling_step_bound(vehicle: Vehicle, environment: Environment, winch_s: WinchSection,
+                         length_m: float, initial: Initial, control: Control
+                         ) -> tuple[float, str, float]:
+    """:func:`coupling_step_bound` from the sections it depends on.
+
+    Cached: the cases of a sweep that differ elsewhere (the tether's segments or
+    stiffness, ...) share it.
+    """
     from seamanip.actuators.winch import winch_rhs
     from seamanip.sim.stability import rk4_step_bound
 
-    vm, _, winch = build(cfg)
-    target = cfg.tether.length_m + cfg.winch.payout_m
+    vm, winch = _vehicle_model(vehicle, environment), _winch(winch_s)
+    target = length_m + winch_s.payout_m
     cmd = WinchCommand("length", target)
     drum = rk4_step_bound(lambda xw: winch_rhs(winch, xw, cmd, 0.0),
                           np.array([0.0, target, 0.0]), (0, 2), lambda i: "winch drum")
-    x0 = rv.initial_state(vm, position=cfg.initial.position_ned_m,
-                          rpy=np.deg2rad(cfg.initial.rpy_deg))
-    body = _body(vm, np.array(cfg.control.thruster_signals, dtype=float), x0)
+    x0 = rv.initial_state(vm, position=initial.position_ned_m,
+                          rpy=np.deg2rad(initial.rpy_deg))
+    body = _body(vm, np.array(control.thruster_signals, dtype=float), x0)
     motors = rv.state_layout(vm)["omega_motor"].start
-    vehicle = rk4_step_bound(lambda x: body.rhs(0.0, x, np.zeros(3)), x0, range(x0.size),
-                             lambda i: "thruster motors" if i >= motors else "vehicle hull")
-    return min(drum, vehicle, key=lambda b: b[0])
+    hull = rk4_step_bound(lambda x: body.rhs(0.0, x, np.zeros(3)), x0, range(x0.size),
+                          lambda i: "thruster motors" if i >= motors else "vehicle hull")
+    return min(drum, hull, key=lambda b: b[0])
 
 
 def coupling_step_problem(cfg: Config) -> tuple[str, str] | None:
