@@ -187,3 +187,23 @@ def test_compiled_winch_subcycle_equals_fast_path():
     with pytest.raises(ValueError, match="needs a winch"):
         ck.simulate_multirate(_systems()["case1"], rs.initial_state(_systems()["case1"]), cmd,
                               0.1, winch_subcycle=True)
+
+
+def test_on_times_accepts_only_what_equals_the_scalar_calls():
+    from seamanip.vehicles.coupled_kernels import on_times
+
+    T = np.linspace(0.0, 3.0, 31)
+    got = on_times(lambda t: (np.sin(t) * np.ones(2), np.cos(t) * np.ones(2),
+                             (0.0 * t + 1.0) * np.ones(2)),
+                   T, (3, 2))
+    assert got.shape == (31, 3, 2)
+    np.testing.assert_allclose(got[:, 0, 1], np.sin(T), rtol=0, atol=1e-15)
+    assert on_times(lambda t: float(t), T, (1,)) is None  # scalar times only
+    # broadcasts but differs from its scalar calls (a hidden state): refused
+    calls = []
+
+    def stateful(t):
+        calls.append(1)
+        return np.full(np.shape(t), float(len(calls)))
+
+    assert on_times(stateful, T, (1,)) is None

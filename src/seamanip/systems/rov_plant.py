@@ -654,20 +654,7 @@ class RovPlant(StepBound):
 
 def _broadcasts(q_ref: Callable, n: int) -> bool:
     """Whether ``q_ref`` accepts a column of times and equals its scalar calls (1e-13)."""
+    from seamanip.vehicles.coupled_kernels import on_times
+
     T = np.array([0.0, 0.37, 1.9, 7.3, 41.0])
-    try:
-        with np.errstate(all="ignore"):
-            got = [np.broadcast_to(np.asarray(v, float), (T.size, n))
-                   for v in q_ref(T[:, None])]
-    except Exception:  # a reference written for scalar times only
-        return False
-    if len(got) != 3:
-        return False
-    for j, tj in enumerate(T):
-        ref = np.asarray(q_ref(float(tj)), float)
-        if ref.shape != (3, n):
-            return False
-        for r in range(3):
-            if not np.allclose(got[r][j], ref[r], rtol=1e-13, atol=1e-300):
-                return False
-    return True
+    return on_times(q_ref, T, (3, n)) is not None

@@ -314,31 +314,56 @@ def half_step_times(t0: float, n_steps: int, H: float) -> Array:
     return np.where(idx % 2 == 1, T + H / 2, T)
 
 
-def _vectorised(u_pmp: Any, q_ref: Any, T: Array, n: int, k: int
-                ) -> tuple[Array, Array] | None:
-    """Commands evaluated on a column of times in one call, if they broadcast.
+def on_times(f: Any, T: Array, shape: tuple[int, ...]) -> Array | None:
+    """``f`` evaluated on a column of times in one call, if it broadcasts like scalar calls.
 
-    Accepted only if the result has the right shapes and equals scalar calls (1e-13
-    relative) at nine sample times; otherwise None (the caller loops over scalar calls).
+    ``f(T[:, None])`` must give (something broadcastable to) ``(T.size, *shape)`` and
+    equal the scalar calls ``f(t)`` (1e-13 relative) at up to nine of the times; otherwise
+    None (the caller loops over scalar calls). A function returning a tuple of arrays
+    (a joint reference ``(q, qd, qdd)``) is stacked along the second axis.
+
+    Parameters
+    ----------
+    f : callable
+        A command or reference of time.
+    T : ndarray (m,)
+        Times [s].
+    shape : tuple of int
+        Shape of one scalar call's value.
+
+    Returns
+    -------
+    ndarray (m, *shape) or None
     """
     m = T.size
     try:
         with np.errstate(all="ignore"):
-            U = np.array(np.broadcast_to(np.asarray(u_pmp(T[:, None]), float), (m, k)))
-            q, qd, qdd = q_ref(T[:, None])
-            QR = np.empty((m, 3, n))
-            for r, v in enumerate((q, qd, qdd)):
-                QR[:, r] = np.broadcast_to(np.asarray(v, float), (m, n))
-    except Exception:  # a command written for scalar times only: loop instead
+            v = f(T[:, None])
+            if isinstance(v, tuple):
+                out = np.empty((m,) + tuple(shape))
+                for r, vr in enumerate(v):
+                    out[:, r] = np.broadcast_to(np.asarray(vr, float), (m,) + shape[1:])
+            else:
+                out = np.array(np.broadcast_to(np.asarray(v, float), (m,) + tuple(shape)))
+    except Exception:  # a function written for scalar times only: loop instead
         return None
     for j in np.unique(np.linspace(0, m - 1, 9).astype(int)):
-        t = float(T[j])
-        ref_u = np.asarray(u_pmp(t), float)
-        ref_q = np.array(q_ref(t), float)
-        for got, ref in ((U[j], ref_u), (QR[j], ref_q)):
-            if got.shape != ref.shape or not np.allclose(got, ref, rtol=1e-13, atol=1e-300):
-                return None
-    return U, QR
+        try:
+            ref = np.array(f(float(T[j])), float)
+        except (ValueError, TypeError):  # ragged parts: the caller's scalar loop decides
+            return None
+        if ref.shape != out[j].shape or not np.allclose(out[j], ref, rtol=1e-13,
+                                                         atol=1e-300):
+            return None
+    return out
+
+
+def _vectorised(u_pmp: Any, q_ref: Any, T: Array, n: int, k: int
+                ) -> tuple[Array, Array] | None:
+    """Commands evaluated on a column of times in one call each (:func:`on_times`)."""
+    U = on_times(u_pmp, T, (k,))
+    QR = None if U is None else on_times(q_ref, T, (3, n))
+    return None if QR is None else (U, QR)
 
 
 # --------------------------------------------------------------------------- kernels
