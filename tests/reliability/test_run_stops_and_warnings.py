@@ -133,16 +133,18 @@ def test_physical_sanity_check_stops_the_run_like_a_blow_up(tmp_path, monkeypatc
 
 def test_static_tether_solve_failure_is_one_line_naming_EA_N(tmp_path):
     """Issue finding 3: EA_N = 1e11 (the static solve does not converge) used to be an
-    internal error with a traceback."""
+    internal error with a traceback; `check` refuses it too (it solves the static shape,
+    as `run` does first)."""
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[2]
     text = (root / "scenarios" / "rov_tether_payout.toml").read_text()
     f = tmp_path / "stiff.toml"
     f.write_text(text.replace("EA_N = 5.0e5", "EA_N = 1e11"))
-    rc, so, se = call(["run", str(f), "--out", str(tmp_path / "o"), "--quiet"])
-    assert rc == 2 and se.count("\n") == 1 and "Traceback" not in se, se
-    assert "tether.EA_N" in se and "static" in se and "got 100000000000.0" in se, se
+    for argv in (["check", str(f)], ["run", str(f), "--out", str(tmp_path / "o"), "--quiet"]):
+        rc, so, se = call(argv)
+        assert rc == 2 and se.count("\n") == 1 and "Traceback" not in se, se
+        assert "tether.EA_N" in se and "static" in se and "got 100000000000.0" in se, se
     assert sorted(p.name for p in tmp_path.iterdir()) == ["stiff.toml"]
 
 

@@ -341,6 +341,11 @@ CORPUS = {
         'kind = "rov_vehicle"\n[simulation]\nmethod = "rk4"\nstep_s = 0.1\n',
         ["simulation.step_s", "stable RK4 step (the thrusters mode", "got 0.1",
          "allowed: <= 0.0181 s"]),
+    # item 3: a tether without a static shape (the solve does not converge): refused by
+    # check too, before the run
+    "payout_static_solve_fails": (
+        'kind = "rov_tether_payout"\n[tether]\nEA_N = 1e11\n',
+        ["tether.EA_N", "static shape", "got 100000000000.0"]),
     "assembly_step_above_stable_step": (
         _SCEN("assembly_bluerov2_arm").replace("step_s = 0.0025", "step_s = 0.05"),
         ["simulation.step_s", "stable RK4 step (the thrusters mode", "got 0.05",

@@ -295,6 +295,74 @@ def _coupling_step_bound(vehicle: Vehicle, environment: Environment, winch_s: Wi
     return min(drum, hull, key=lambda b: b[0])
 
 
+def static_shape(cfg: Config):  # noqa: ANN201  (a tether.statics solution)
+    """The tether's static equilibrium between the winch and the vehicle's start.
+
+    The run starts from it; ``seamanip check`` solves it too (:func:`check_inputs`), so a
+    stiffness, length or start position without a static catenary is refused before the
+    run. Cached on the sections it depends on (about 0.2 s for 50 segments; a sweep over
+    the commands or the winch solves it once).
+
+    Parameters
+    ----------
+    cfg : Config
+        The scenario.
+
+    Returns
+    -------
+    seamanip.tether.statics solution
+        ``y`` (the tether state) and ``tension``.
+
+    Raises
+    ------
+    ScenarioInputError
+        Naming ``tether.EA_N`` when the solve does not converge.
+    """
+    from seamanip.scenarios.base import ScenarioInputError
+
+    try:
+        return _static_shape(cfg.tether, cfg.environment, cfg.vehicle, cfg.initial)
+    except RuntimeError as e:
+        raise ScenarioInputError(
+            f"the tether's static shape between the winch and the vehicle was not found ({e})",
+            "tether.EA_N", value=cfg.tether.EA_N,
+            allowed="a stiffness, length and start position with a static catenary") from None
+
+
+@functools.lru_cache(maxsize=32)
+def _static_shape(tether: Tether, environment: Environment, vehicle: Vehicle,
+                  initial: Initial):  # noqa: ANN202
+    cfg = Config.model_construct(tether=tether, environment=environment, vehicle=vehicle,
+                                 winch=WinchSection())
+    vm, tm, _ = build(cfg)
+    x0 = rv.initial_state(vm, position=initial.position_ned_m,
+                          rpy=np.deg2rad(initial.rpy_deg))
+    p0, _ = _body(vm, np.zeros(3), x0).attach(x0)
+    return solve_static(tm, TetherInputs(top_pos=np.array(tether.top_ned_m, dtype=float),
+                                         bottom_pos=p0, length=tether.length_m))
+
+
+def check_inputs(cfg: Config, scenario_path: object = None) -> None:
+    """What ``run`` refuses before its first step (``seamanip check`` runs this).
+
+    The tether's static shape (:func:`static_shape`); the coupling step's bound is
+    checked by the Config itself.
+
+    Parameters
+    ----------
+    cfg : Config
+        The validated scenario.
+    scenario_path : Path, optional
+        Unused.
+
+    Raises
+    ------
+    ScenarioInputError
+        Naming ``tether.EA_N`` when the static solve does not converge.
+    """
+    static_shape(cfg)
+
+
 def coupling_step_problem(cfg: Config) -> tuple[str, str] | None:
     """Why ``simulation.step_s`` is above :func:`coupling_step_bound`, or None.
 
@@ -356,17 +424,10 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     x0 = rv.initial_state(vm, position=ini.position_ned_m, rpy=np.deg2rad(ini.rpy_deg))
     body = _body(vm, u, x0)
     top = np.array(cfg.tether.top_ned_m, dtype=float)
-    p0, _ = body.attach(x0)
     L0 = cfg.tether.length_m
-    from seamanip.scenarios.base import ScenarioInputError, SimulationError
+    from seamanip.scenarios.base import SimulationError
 
-    try:
-        sol = solve_static(tm, TetherInputs(top_pos=top, bottom_pos=p0, length=L0))
-    except RuntimeError as e:
-        raise ScenarioInputError(
-            f"the tether's static shape between the winch and the vehicle was not found ({e})",
-            "tether.EA_N", value=cfg.tether.EA_N,
-            allowed="a stiffness, length and start position with a static catenary") from None
+    sol = static_shape(cfg)  # (cached: check_inputs solved it already)
     target = L0 + cfg.winch.payout_m
     problem = coupling_step_problem(cfg)  # again: a Config built by model_copy skips it
     if problem is not None:
