@@ -137,3 +137,20 @@ def test_errors_name_the_problem():
                              [FunctionController(lambda t, m: {"u": [0.0, 1.0]}, 1.0)], 1.0)
     with pytest.raises(ValueError, match="noise_std"):
         Sensor("x", noise_std=-1.0)
+
+
+def test_signal_history_forgets_only_what_no_reading_needs():
+    from seamanip.control.sensors import Sensor, SensorBank
+
+    bank = SensorBank([Sensor("x", delay_s=0.05), Sensor("x", name="x_now")], seed=1)
+    dt = 0.001
+    for k in range(20000):
+        t = k * dt
+        bank.record(t, {"x": np.array([np.sin(t)])})
+        if k % 10 == 0:
+            r = bank.read(t)
+            want = np.sin(max(t - 0.05, 0.0))
+            assert abs(r["x"][0] - want) < 1e-6, (t, r["x"], want)
+            assert r["x_now"][0] == pytest.approx(np.sin(t), abs=1e-15)
+    h = bank._hist["x"]
+    assert len(h.t) < 2100  # not the 20000 samples of the run

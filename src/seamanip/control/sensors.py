@@ -26,6 +26,7 @@ bias); drifting (random-walk) biases are not modelled.
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -119,6 +120,19 @@ class SignalHistory:
         self.t.append(float(t))
         self.y.append(y)
 
+    def forget_before(self, t: float) -> None:
+        """Drop samples no reading at or after ``t`` can need (keeps one at or before ``t``).
+
+        Parameters
+        ----------
+        t : float
+            Earliest time [s] a later :meth:`at` will ask for.
+        """
+        k = bisect_right(self.t, t) - 1  # the last sample at or before t stays
+        if k > 1024:  # in blocks: deleting the head of a list moves the rest
+            del self.t[:k]
+            del self.y[:k]
+
     def at(self, t: float) -> Array:
         """Value at ``t`` by linear interpolation (held at the ends).
 
@@ -139,7 +153,7 @@ class SignalHistory:
             return self.y[0].copy()
         if t >= ts[-1]:
             return self.y[-1].copy()
-        j = int(np.searchsorted(ts, t, side="right"))
+        j = bisect_right(ts, t)  # O(log n) on the list (np.searchsorted copied it)
         t0, t1 = ts[j - 1], ts[j]
         w = (t - t0) / (t1 - t0)
         return (1.0 - w) * self.y[j - 1] + w * self.y[j]
@@ -161,6 +175,7 @@ class SensorBank:
         if len(set(keys)) != len(keys):
             raise ValueError(f"SensorBank: sensor names must be unique, got {keys}.")
         self.seed = seed
+        self._max_delay = self.max_delay
         self.reset()
 
     def reset(self) -> None:
@@ -198,7 +213,11 @@ class SensorBank:
             if name not in outputs:
                 raise KeyError(f"SensorBank: the plant outputs have no signal {name!r}; "
                                f"available: {sorted(outputs)}")
-            self._hist.setdefault(name, SignalHistory()).append(t, outputs[name])
+            h = self._hist.setdefault(name, SignalHistory())
+            h.append(t, outputs[name])
+            # readings come at or after t, delayed by at most max_delay: older samples are
+            # never read again (a long run kept them all)
+            h.forget_before(t - self._max_delay)
 
     def read(self, t: float) -> dict[str, Array]:
         """All sensor readings at time ``t`` (draws one noise sample per sensor).
