@@ -202,7 +202,12 @@ def _interrupt(f: Path, out: Path, wall: float, sig: int, rng: random.Random, wh
             and (out / "results.nc").exists() and not partial.parent.exists()) or (
             # Ctrl-C after the last step (while the results were written): complete
             p.returncode == 130 and (out / "summary.json").exists()
-            and json.loads((out / "summary.json").read_text())["complete"])
+            and json.loads((out / "summary.json").read_text())["complete"]) or (
+            # SIGKILL after the results directory was renamed into place, before the exit:
+            # the run was complete (the directory appears whole or not at all)
+            p.returncode == -signal.SIGKILL and (out / "summary.json").exists()
+            and json.loads((out / "summary.json").read_text())["complete"]
+            and not partial.parent.exists())
         last = _attempt == 5 and sig == signal.SIGINT and p.returncode == 130
         if t_sig is not None and (not finished or last):  # (last: complete results kept)
             return p, so, se, (t_saved or t_end) - t_sig, t_end - t_sig
