@@ -174,7 +174,8 @@ class _ArmedFlag(_Flag):
         return super().__call__()
 
 
-@pytest.mark.parametrize("name", ["ship_arm_aiming", "assembly_ship_platform"])
+@pytest.mark.parametrize("name", ["ship_arm_aiming", "assembly_ship_platform",
+                                  "ship_rov_deployed"])
 def test_stop_during_the_ship_motion_ends_the_run_within_a_second(tmp_path, name):
     """Kinds whose ship motion is computed before the run loop starts (a 400 s lead-in, ~5 s
     of Cummins steps): stopped there they have no result yet, so the run ends at once

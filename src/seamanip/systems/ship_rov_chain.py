@@ -245,7 +245,8 @@ def _poly(c: Array, s: float) -> tuple[Array, Array]:
 
 def ship_tip_record(db, sea, tip, duration: float, *, lead_in: float = 100.0,
                     dt: float = 0.05, roll_damping_ratio: float = 0.05,
-                    station_keeping=None, ramp_time: float = 30.0):  # noqa: ANN001, ANN201
+                    station_keeping=None, ramp_time: float = 30.0,  # noqa: ANN001
+                    should_stop: Callable[[], bool] | None = None):  # noqa: ANN201
     """The ship's Cummins motion up front and the crane tip's motion from it.
 
     Station keeping (:class:`seamanip.ship.station_keeping.StationKeeping`, default
@@ -274,6 +275,8 @@ def ship_tip_record(db, sea, tip, duration: float, *, lead_in: float = 100.0,
         Default ``StationKeeping()``.
     ramp_time : float
         Ramp of the wave excitation [s].
+    should_stop : callable, optional
+        Polled during the Cummins integration (Ctrl-C).
 
     Returns
     -------
@@ -283,6 +286,11 @@ def ship_tip_record(db, sea, tip, duration: float, *, lead_in: float = 100.0,
         The same components in NED, phases shifted to chain time.
     ship : xarray.Dataset
         The ship motion (NED/FRD, chain time).
+
+    Raises
+    ------
+    seamanip.ship.cummins.SimulationStopped
+        When ``should_stop()`` turned True during the ship motion.
     """
     from seamanip.ship.crane import tip_motion
     from seamanip.ship.cummins import build_cummins_model, simulate, to_ned_frd
@@ -295,7 +303,8 @@ def ship_tip_record(db, sea, tip, duration: float, *, lead_in: float = 100.0,
     K, D = station_keeping_matrices(station_keeping or StationKeeping(), db)
     model = build_cummins_model(db, dt=dt, roll_damping_ratio=roll_damping_ratio,
                                 stiffness_ext=K, damping_ext=D)
-    ds = to_ned_frd(simulate(model, lead_in + duration + 2.0, sea, ramp_time=ramp_time))
+    ds = to_ned_frd(simulate(model, lead_in + duration + 2.0, sea, ramp_time=ramp_time,
+                             should_stop=should_stop))
     ds = ds.assign_coords(time=ds["time"].values - lead_in)
     ds = ds.sel(time=ds["time"] >= -dt - 1e-9)
     tm = tip_motion(tip, ds)

@@ -36,6 +36,7 @@ exceedance curve, excursion, camera error.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
@@ -353,12 +354,14 @@ class Config(ScenarioModel):
 
 
 # --------------------------------------------------------------------------- build
-def build(cfg: Config):  # noqa: ANN201
+def build(cfg: Config, should_stop: Callable[[], bool] | None = None):  # noqa: ANN201
     """The chain plant, its initial state, controllers, sensors and the station/target.
 
     Parameters
     ----------
     cfg : Config
+    should_stop : callable, optional
+        Polled during the ship's Cummins motion (Ctrl-C).
 
     Returns
     -------
@@ -422,7 +425,7 @@ def build(cfg: Config):  # noqa: ANN201
             db, comps, tip, s.duration_s, lead_in=sea.lead_in_s, dt=cfg.ship.step_s,
             roll_damping_ratio=cfg.ship.roll_damping_ratio,
             station_keeping=StationKeeping(period_surge=Tsk[0], period_sway=Tsk[1],
-                                           period_yaw=Tsk[2]))
+                                           period_yaw=Tsk[2]), should_stop=should_stop)
         if cfg.ship.held:
             ship_ds = None  # the waves act on the line, the ship is held still
         else:
@@ -802,7 +805,12 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
             "duration_s": min(s.duration_s, 15.0), "settle_s": min(s.settle_s, 5.0)})})
         s = cfg.simulation
     w0 = time.perf_counter()
-    b = build(cfg)
+    from seamanip.ship.cummins import SimulationStopped
+
+    try:
+        b = build(cfg, ctx.should_stop)
+    except SimulationStopped:  # Ctrl-C during the ship motion: no result yet to keep
+        raise KeyboardInterrupt from None
     w_build = time.perf_counter() - w0
 
     def to_dataset(rr):  # noqa: ANN001, ANN202
