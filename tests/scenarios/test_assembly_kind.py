@@ -214,3 +214,30 @@ dt_s = 0.1
     np.testing.assert_allclose(plant.model.hull.rov.M, ref.M, rtol=1e-9, atol=1e-9)
     r = execute(load_scenario(f), figures=False)
     assert np.all(np.isfinite(r.dataset["position_ned"].values))
+
+
+@pytest.mark.parametrize("base, edit, field", [
+    ("assembly_ship_platform", lambda t: t["bodies"][0].update(database="nowhere.nc"),
+     "bodies[0].database"),
+    ("assembly_bluerov2_arm", lambda t: t["bodies"][0].update(file="no_vehicle.urdf"),
+     "bodies[0].file"),
+    ("assembly_bluerov2_arm", lambda t: (t["chains"][0].pop("dh"),
+                                         t["chains"][0].update(urdf="no_arm.urdf")),
+     "chains[0].urdf"),
+])
+def test_check_refuses_a_missing_model_file_naming_its_field(tmp_path, base, edit, field):
+    """``check`` passing means ``run`` will not reject the input (issue 13 finding 3)."""
+    import tomllib
+
+    import tomli_w
+
+    from seamanip.scenarios.load import ScenarioError, load_scenario
+
+    t = tomllib.loads((ROOT / "scenarios" / f"{base}.toml").read_text())
+    edit(t)
+    f = tmp_path / "s.toml"
+    f.write_text(tomli_w.dumps(t))
+    with pytest.raises(ScenarioError) as e:
+        load_scenario(f)
+    msg = e.value.format()
+    assert field in msg and "file not found" in msg and "\n" not in msg, msg

@@ -506,6 +506,47 @@ def resolve_path(name: str, base_dir) -> object:
     return p if p.is_absolute() or base_dir is None else Path(base_dir) / p
 
 
+def _check_files(cfg: Config, scenario_path: object = None) -> None:
+    """The files the scenario names exist (:func:`check_inputs`; ``run`` reads them).
+
+    Parameters
+    ----------
+    cfg : Config
+        The validated scenario.
+    scenario_path : Path, optional
+        The scenario file (relative names are relative to its directory).
+
+    Raises
+    ------
+    ScenarioInputError
+        Naming the field (``bodies[i].database``, ``bodies[i].file``, ``chains[i].urdf``,
+        ``chains[i].added_mass``) and the path looked for.
+    """
+    from pathlib import Path
+
+    from seamanip.scenarios.base import ScenarioInputError
+
+    base_dir = None if scenario_path is None else Path(scenario_path).parent
+    named = []
+    for i, b in enumerate(cfg.bodies):
+        for key in ("file", "database"):
+            v = getattr(b, key, "")
+            if v:
+                named.append((f"bodies[{i}].{key}", v))
+    for i, c in enumerate(cfg.chains):
+        if c.urdf and not c.urdf.startswith("example:"):
+            named.append((f"chains[{i}].urdf", c.urdf))
+        if c.added_mass and c.added_mass != "geometry":
+            named.append((f"chains[{i}].added_mass", c.added_mass))
+    for field, name in named:
+        p = Path(resolve_path(name, base_dir))
+        # a WAMIT run may be named by its stem (run -> run.1, run.3, ...)
+        if not (p.exists() or any(p.parent.glob(p.name + ".*"))):
+            raise ScenarioInputError(f"file not found: {p}", field, value=name,
+                                     allowed="an existing file (relative to the scenario "
+                                     "file's directory)")
+
+
 def _chain_model(c: ChainSpec, base_dir=None, rho: float = 1025.0):
     from seamanip import frames as fr
     from seamanip.systems.driven_chain import DriveSpec, LinkSpec, driven_chain, drives_for
@@ -624,7 +665,8 @@ def build_vehicle(cfg: Config, base_dir=None):
 def check_inputs(cfg: Config, scenario_path: object = None) -> None:
     """What ``run`` would refuse before its first step (``seamanip check`` runs this).
 
-    For a vehicle with the multirate loop: the vehicle plant is built (the model files it
+    The files the scenario names exist (:func:`_check_files`). For a vehicle with the
+    multirate loop: the vehicle plant is built (the model files it
     names read, the tether's static shape solved, as ``run`` does) and
     ``simulation.step_s`` is compared with its ``max_stable_step()``, the bound the run
     loop would refuse it with (the same line). A ship's chain is not built here: its
@@ -649,6 +691,7 @@ def check_inputs(cfg: Config, scenario_path: object = None) -> None:
     from seamanip.scenarios.base import ScenarioInputError
     from seamanip.scenarios.kinds._common import step_refusal
 
+    _check_files(cfg, scenario_path)
     s = cfg.simulation
     if s.method != "multirate" or any(b.type == "ship" for b in cfg.bodies):
         return
