@@ -199,3 +199,19 @@ def test_top_motion_many_steps_equal_the_scalar_calls():
         np.testing.assert_allclose(v[j], vs, rtol=0, atol=1e-14)
     with pytest.raises(ValueError, match="outside the ship record"):
         top.coefficients_many(5.99, 0.01, 10)
+
+
+def test_top_cubics_of_a_stretch_come_from_the_grid_blocks():
+    from seamanip.systems import rov_system as rs
+
+    top = _heaving_top(25.0)
+    s = __import__("dataclasses").replace(
+        rs.paper000_system(tether=True, lock_roll_trim=False, winch=True),
+        tether_top=top.state(0.0)[0])
+    ch = ShipRovChain(s, top, q_ref=lambda t: (np.zeros(3),) * 3, u0=np.zeros(3))
+    for t, n in ((0.0, 2), (0.02, 2), (9.98, 2), (10.0, 5), (17.3, 3), (0.005, 2),
+                 (24.9, 2)):
+        a, b = ch._top_coefficients(t, 0.01, n), top.coefficients_many(t, 0.01, n)
+        for sv in (0.0, 0.005, 0.01):  # the cubics' values (coefficients: 1/H^3 conditioning)
+            pw = np.array([1.0, sv, sv * sv, sv ** 3])
+            np.testing.assert_allclose(pw @ a, pw @ b, rtol=0, atol=1e-12)

@@ -176,6 +176,11 @@ class SensorBank:
             raise ValueError(f"SensorBank: sensor names must be unique, got {keys}.")
         self.seed = seed
         self._max_delay = self.max_delay
+        # per sensor, once: bias and noise arrays, whether it is noisy (read every sample)
+        self._consts = [(s.signal, s.key, s.delay_s, np.asarray(s.bias, dtype=float),
+                         np.asarray(s.noise_std, dtype=float),
+                         bool(np.any(np.asarray(s.noise_std, dtype=float) > 0)),
+                         float(s.resolution)) for s in self.sensors]
         self.reset()
 
     def reset(self) -> None:
@@ -233,13 +238,13 @@ class SensorBank:
             Reading by sensor key: true value + bias + white noise, quantised to ``resolution``.
         """
         out: dict[str, Array] = {}
-        for s, rng in zip(self.sensors, self._rng, strict=True):
-            y = self._hist[s.signal].at(t - s.delay_s)
-            y = y + np.asarray(s.bias, dtype=float)
-            ns = np.asarray(s.noise_std, dtype=float)
-            if np.any(ns > 0):
-                y = y + ns * rng.standard_normal(np.shape(y))
-            if s.resolution > 0:
-                y = s.resolution * np.round(y / s.resolution)
-            out[s.key] = np.asarray(y, dtype=float)
+        for (signal, key, delay, bias, ns, noisy, res), rng in zip(self._consts, self._rng,
+                                                                     strict=True):
+            y = self._hist[signal].at(t - delay)
+            y = y + bias
+            if noisy:
+                y = y + ns * rng.standard_normal(y.shape)
+            if res > 0:
+                y = res * np.round(y / res)
+            out[key] = np.asarray(y, dtype=float)
         return out

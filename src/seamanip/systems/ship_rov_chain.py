@@ -691,6 +691,27 @@ class ShipRovChain(StepBound):
                                      float(a[:, 2].min()), float(a[:, 3].min())))
         return out
 
+    def _top_coefficients(self, t: float, H: float, n: int) -> Array:
+        """The tip's cubics of ``n`` steps from ``t``, from blocks of 1000 steps on the grid.
+
+        The run loop's stretches are short (two steps between the camera's samples); the
+        cubics of the steps ``k H`` are formed a block at a time (one vectorised call) and
+        sliced, off the grid (or past the record's end) they are formed for the stretch.
+        """
+        k = t / H
+        k0 = int(round(k))
+        c = self.__dict__.get("_topc")
+        if abs(k - k0) <= 1e-9 * max(1.0, abs(k)) and k0 >= 0:
+            if c is None or c[0] != H or not c[1] <= k0 <= c[1] + c[2].shape[0] - n:
+                n_rec = int(np.floor((self.top.time[-1] - k0 * H) / H + 1e-9))
+                m = min(max(1000, n), n_rec)
+                if m >= n:
+                    c = (H, k0, self.top.coefficients_many(k0 * H, H, m))
+                    self._topc = c
+            if c is not None and c[0] == H and c[1] <= k0 <= c[1] + c[2].shape[0] - n:
+                return c[2][k0 - c[1]:k0 - c[1] + n]
+        return self.top.coefficients_many(t, H, n)
+
     def _advance_span(self, t: float, x: Array, u: Mapping[str, Array], H: float,
                       n_steps: int, per_out: int | None = None) -> Array:
         """``n_steps`` macro steps with the inputs held, in one compiled call.
@@ -721,7 +742,7 @@ class ShipRovChain(StepBound):
             As :meth:`RovPlant.advance_span` (a diverged tether: NaN rows from there on).
         """
         rp = self.rov
-        TOPC = self.top.coefficients_many(t, H, n_steps)
+        TOPC = self._top_coefficients(t, H, n_steps)
         LOG = np.full((n_steps, 8), np.nan)
         args = None
         if self.winch_input:
