@@ -27,7 +27,7 @@ REPEATS = 3
 def main() -> None:
     cfg = load_scenario(SCEN).config
     model = k.build_model(cfg)
-    inputs = rv.RovInputs(u=np.array(cfg.control.u))
+    inputs = rv.RovInputs(u=np.array(cfg.control.thruster_signals))
     x0 = rv.initial_state(model, position=cfg.initial.position_ned_m)
     t_eval = np.linspace(0, T_END, 601)
 

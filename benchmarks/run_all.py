@@ -12,7 +12,7 @@ against the target of the "fast enough for Monte Carlo" issue:
   not recorded) against the reference RK4 steps of ``rov.rhs``;
 * inverse dynamics of 30 001 samples (``bench_rnea.py``) against Pinocchio's ``rnea``
   looped from Python;
-* the ship -> umbilical -> ROV chain (``scenarios/chain/ship_rov_deployed.toml``,
+* the ship -> umbilical -> ROV chain (``scenarios/ship_rov_deployed.toml``,
   shortened to ``--chain-duration``) as ``seamanip run`` runs it;
 * with ``--sweep``: a sweep on 2 workers vs 1 (``bench_sweep.py``);
 * with ``--memory``: a 3-hour run of case 2 with output every 0.1 s, peak resident memory.
@@ -144,7 +144,7 @@ def rnea_vs_pinocchio(repeats: int) -> None:
 
 def chain(repeats: int, duration: float) -> None:
     """The ship -> umbilical -> ROV chain as ``seamanip run`` runs it (shortened)."""
-    path = ROOT / "scenarios" / "chain" / "ship_rov_deployed.toml"
+    path = ROOT / "scenarios" / "ship_rov_deployed.toml"
     if not path.is_file():
         print(f"  chain: {path} not found; row left out")
         return
