@@ -27,7 +27,7 @@ damping_ratio = 0.05
 [forcing]
 type = "random"
 n_components = 64
-[integration]
+[simulation]
 duration_s = {duration}
 
 [sweep.grid]
