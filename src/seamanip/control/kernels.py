@@ -65,6 +65,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from seamanip.dynamics import kernels as dk
+from seamanip.vehicles.kernels import quat_matrix
 
 Array = NDArray[np.float64]
 
@@ -419,17 +420,8 @@ def stabiliser_step(cp: Array, R_tool: Array, dp: Array, par: Array, st: Array, 
     nq = math.sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2] + m[3] * m[3])
     if not nq > 0.0:
         return NOT_FINITE
-    w, x, y, z = m[0] / nq, m[1] / nq, m[2] / nq, m[3] / nq
     Rh = np.empty((3, 3))
-    Rh[0, 0] = 1 - 2 * (y * y + z * z)
-    Rh[0, 1] = 2 * (x * y - w * z)
-    Rh[0, 2] = 2 * (x * z + w * y)
-    Rh[1, 0] = 2 * (x * y + w * z)
-    Rh[1, 1] = 1 - 2 * (x * x + z * z)
-    Rh[1, 2] = 2 * (y * z - w * x)
-    Rh[2, 0] = 2 * (x * z - w * y)
-    Rh[2, 1] = 2 * (y * z + w * x)
-    Rh[2, 2] = 1 - 2 * (x * x + y * y)
+    quat_matrix(m[0:4], Rh)
     qdes = np.empty(n)
     qdd = np.zeros(n)
     code = 0
@@ -519,14 +511,6 @@ def stabiliser_step(cp: Array, R_tool: Array, dp: Array, par: Array, st: Array, 
 _LOADED: set[int] = set()
 
 
-def _cached(dispatcher: Any) -> bool:
-    """Whether numba's on-disk cache holds an entry for ``dispatcher``'s source."""
-    try:
-        return bool(dispatcher._cache._cache_file._load_index())
-    except Exception:  # numba internals moved: assume not cached (only a notice depends on it)
-        return False
-
-
 def ensure_loaded(cp: Array, notify: Any = None) -> bool:
     """Compile (or load from numba's on-disk cache) :func:`stabiliser_step` for ``cp``.
 
@@ -550,16 +534,10 @@ def ensure_loaded(cp: Array, notify: Any = None) -> bool:
     n = cp.shape[0]
     if n in _LOADED:
         return False
-    compiling = not _cached(stabiliser_step)
-    if compiling:
-        msg = ("seamanip: compiling the camera-stabiliser kernel (numba; once per installed "
-               "version and machine; cached afterwards)")
-        if notify is None:
-            import sys
+    from seamanip.kernel_cache import announce_compile
 
-            print(msg, file=sys.stderr, flush=True)
-        else:
-            notify(msg)
+    compiling = announce_compile(stabiliser_step, "the camera-stabiliser kernel",
+                                 "tens of seconds", notify)
     dp = np.ones((n, 6))
     par = pack_params(n, 1.0, 1.0, 9.81, False, False, True, True, None, np.zeros(n))
     m = np.zeros(measurement_size(n))

@@ -1093,14 +1093,6 @@ def simulate_multirate(system: Any, x0: Array, commands: Any, t_end: float, *,
 _LOADED: set[int] = set()
 
 
-def _cached(dispatcher: Any) -> bool:
-    """Whether numba's on-disk cache holds a valid entry for ``dispatcher``'s source."""
-    try:
-        return bool(dispatcher._cache._cache_file._load_index())
-    except Exception:  # numba internals moved: assume not cached (only a notice depends on it)
-        return False
-
-
 def ensure_loaded(pk: CoupledPack, size: int, notify: Any = None) -> bool:
     """Load :func:`run_multirate` for ``pk``'s types before a timed run (compile if needed).
 
@@ -1125,16 +1117,10 @@ def ensure_loaded(pk: CoupledPack, size: int, notify: Any = None) -> bool:
     key = pk.chain.shape[0] * 100000 + size
     if key in _LOADED:
         return False
-    compiling = not _cached(run_multirate)
-    if compiling:
-        msg = ("seamanip: compiling the coupled ROV kernels (numba; once per installed "
-               "version and machine, 1-3 minutes; cached afterwards)")
-        if notify is None:
-            import sys
+    from seamanip.kernel_cache import announce_compile
 
-            print(msg, file=sys.stderr, flush=True)
-        else:
-            notify(msg)
+    compiling = announce_compile(run_multirate, "the coupled ROV kernels", "1-3 minutes",
+                                 notify)
     n = pk.chain.shape[0]
     run_multirate(*pk.loop_args, np.zeros(size), 0, 0.01, 1, 1.0, False,
                   np.zeros((1, pk.tp.shape[0])), np.zeros((1, 3, n)), np.zeros((0, size)),
