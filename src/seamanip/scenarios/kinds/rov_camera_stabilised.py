@@ -231,12 +231,7 @@ def build(cfg: Config):
         out.append(CameraStabiliser(system, rate_hz=st.rate_hz, kp=st.kp_V_rad,
                                     kd=st.kd_V_s_rad, mode=st.mode,
                                     target_point=st.target_ned_m if st.mode == "point"
-                                    else None, lock=lock,
-                                    # the compiled sample equals this one to rounding, but
-                                    # 60 s of closed loop grow the last bit to 1.5e-9 of the
-                                    # stabilised camera error, above the 1e-9 of this kind's
-                                    # regression fixture (made with the numpy step)
-                                    implementation="reference"))
+                                    else None, lock=lock))
         return out
 
     return system, x0, controllers
