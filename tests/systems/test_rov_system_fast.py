@@ -180,19 +180,6 @@ def test_decompose_many_compiled_equals_reference(case2):
     assert np.max(np.abs(a["T_G"])) > 1.0 and np.max(a["tether_tension_bottom"]) > 1.0
 
 
-def test_tool_pose_equals_forward_kinematics():
-    from seamanip.kinematics.chain import forward_kinematics
-    from seamanip.systems.rmp import paper000_rmp
-    from seamanip.systems.rov_plant import tool_pose
-
-    chain = paper000_rmp().chain
-    rng = np.random.default_rng(3)
-    for _ in range(20):
-        q = rng.uniform(-3, 3, chain.n)
-        np.testing.assert_allclose(tool_pose(chain, q), forward_kinematics(chain, q).tool,
-                                   rtol=0, atol=1e-14)
-
-
 def test_compiled_signals_equal_the_reference():
     from seamanip import frames as fr
     from seamanip.systems import rov_system as rs

@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seamanip import frames as fr
+from seamanip.kinematics.chain import tool_pose
 from seamanip.sim import multirate as mr
 from seamanip.sim.stability import StepBound, rk4_step_bound
 from seamanip.sim.system import Block, Input, StateLayout
@@ -112,50 +113,13 @@ def rov_outputs_reference(system: rs.ROVSystem, x: ArrayLike) -> dict[str, Array
     qt = fr.quat_normalize(x[L.quat])
     R = fr.quat_to_matrix(qt)
     q = x[L.q]
-    T = tool_pose(system.rmp.chain, q)
+    T = tool_pose(system.rmp.chain, q)  # kinematics.chain: the numpy forward kinematics
     Rc = R @ T[:3, :3]
     rpy = fr.matrix_to_rpy(R)
     return {"hull_quat": qt, "hull_rpy": rpy, "rpy": rpy, "hull_rate": x[L.nu][3:].copy(),
             "position_ned": x[L.pos].copy(), "q": q.copy(), "qd": x[L.qd].copy(),
             "camera_quat": fr.matrix_to_quat(Rc), "camera_rpy": fr.matrix_to_rpy(Rc),
             "camera_position": x[L.pos] + R @ T[:3, 3]}
-
-
-def tool_pose(chain: Any, q: ArrayLike) -> Array:
-    """The tool's pose in the chain's base frame at one joint vector (4 x 4).
-
-    :func:`seamanip.kinematics.chain.forward_kinematics`'s ``tool`` for a single sample,
-    through the compiled link poses :func:`seamanip.dynamics.kernels.joint_poses` (the
-    generic function broadcasts over batches and costs ~0.3 ms per call; this ~20 us),
-    tested equal to 1e-14.
-
-    Parameters
-    ----------
-    chain : Chain
-        The kinematic chain.
-    q : array_like (n,)
-        Joint positions [rad or m].
-
-    Returns
-    -------
-    ndarray (4, 4)
-    """
-    from seamanip.dynamics.kernels import joint_poses, pack_chain
-
-    cp = pack_chain(chain)
-    n = cp.shape[0]
-    Rs = np.empty((n, 3, 3))
-    ps = np.empty((n, 3))
-    joint_poses(cp, np.ascontiguousarray(q, dtype=float), Rs, ps)
-    Rc = np.eye(3)
-    pc = np.zeros(3)
-    for i in range(n):  # the base transform is folded into the first joint's constants
-        pc = pc + Rc @ ps[i]
-        Rc = Rc @ Rs[i]
-    T = np.eye(4)
-    T[:3, :3] = Rc
-    T[:3, 3] = pc
-    return T @ chain.tool
 
 
 def _named_layout(system: rs.ROVSystem) -> StateLayout:
@@ -495,6 +459,10 @@ class RovPlant(StepBound):
             A singular coupled mass matrix.
         """
         ck, pk, s = self._ck, self._pk, self.model
+        if chain is not None and self.winch_subcycle:
+            # the winch's sub-cycle takes a fixed top in still water (run_multirate)
+            raise ValueError("RovPlant: a moving top, waves or a load log need "
+                             "winch_subcycle=False")
         per_out = n_steps if per_out is None else int(per_out)
         n_rows = n_steps // per_out
         m = 2 * n_steps + 1
