@@ -25,14 +25,9 @@ from seamanip.vehicles.kernels import quat_matrix
 
 Array = NDArray[np.float64]
 
-__all__ = ["rov_signals", "SIGNAL_SLICES"]
+__all__ = ["rov_signals"]
 
 _GIMBAL_EPS = 1e-9  # as seamanip.frames
-
-#: layout of :func:`rov_signals`' output vector (n joints): name -> (start, length)
-SIGNAL_SLICES = {"hull_quat": (0, 4), "hull_rpy": (4, 3), "hull_rate": (7, 3),
-                 "position_ned": (10, 3), "camera_quat": (13, 4), "camera_rpy": (17, 3),
-                 "camera_position": (20, 3), "q": (23, None), "qd": (None, None)}
 
 
 @nb.njit(cache=True)
@@ -90,7 +85,7 @@ def _quat(M, out, o):  # noqa: ANN001, ANN202
 @nb.njit(cache=True)
 def rov_signals(cp: Array, tool: Array, x: Array, i_pos: int, i_quat: int, i_nu: int,
                 i_q: int, i_qd: int, out: Array) -> None:
-    """The signals of ``rov_outputs`` at state ``x`` into ``out`` (:data:`SIGNAL_SLICES`).
+    """The signals of ``rov_outputs`` at state ``x`` into ``out`` (layout below).
 
     Parameters
     ----------
