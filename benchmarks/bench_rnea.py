@@ -2,8 +2,11 @@
 
 Same inputs, one process:
 
-* ours: ``seamanip.dynamics.rnea.rnea`` -- one vectorised call for all 30 001 samples (and
-  its compiled variant ``implementation="compiled"``, a numba loop over the samples);
+* ours: ``seamanip.dynamics.rnea.rnea`` -- one call for all 30 001 samples. The headline
+  is its default path, which for this many samples (``COMPILED_MIN_SAMPLES`` and more) is
+  the compiled kernel ``dynamics.kernels.rnea_batch`` (a numba loop over the samples in
+  z-axis joint frames); the vectorised numpy recursion (``implementation="numpy"``, the
+  reference) is timed beside it;
 * Pinocchio 4: ``pin.rnea`` looped from Python over the samples, free-flyer root joint
   (zero base inertia) carrying the prescribed base pose, twist and acceleration;
 * Robotics Toolbox (``roboticstoolbox-python``) ``DHRobot.rne`` over the whole trajectory:
@@ -33,7 +36,7 @@ import numpy as np  # noqa: E402
 
 from seamanip import frames as fr  # noqa: E402
 from seamanip.dynamics.model import dh_chain, make_link  # noqa: E402
-from seamanip.dynamics.rnea import base_motion_from_world, rnea  # noqa: E402
+from seamanip.dynamics.rnea import COMPILED_MIN_SAMPLES, base_motion_from_world, rnea  # noqa: E402
 
 # PUMA 560 standard DH (Corke, Robotics Toolbox Puma560): (a, alpha, d, theta)
 ROWS = [
@@ -139,13 +142,16 @@ def main() -> None:
     t, q, qd, qdd, pos, bm = trajectory(T)
     g = np.array([0.0, 0.0, 9.81])  # NED
 
-    def ours():  # the default: the recursion vectorised over the samples
+    # the default path ("auto"): the compiled kernel from COMPILED_MIN_SAMPLES samples on
+    path = "compiled kernel" if T >= COMPILED_MIN_SAMPLES else "vectorised numpy"
+
+    def ours():
         return rnea(chain, q, qd, qdd, base_twist=bm.twist, base_accel=bm.accel, gravity=g,
                     base_rotation=bm.rotation)
 
-    def ours_compiled():
+    def ours_numpy():  # the reference: the recursion vectorised over the samples
         return rnea(chain, q, qd, qdd, base_twist=bm.twist, base_accel=bm.accel, gravity=g,
-                    base_rotation=bm.rotation, implementation="compiled")
+                    base_rotation=bm.rotation, implementation="numpy")
 
     model = pinocchio_model(chain)
     data = model.createData()
@@ -161,24 +167,30 @@ def main() -> None:
             out[k] = pin.rnea(model, data, Qp[k], Vp[k], Ap[k])
         return out
 
-    # correctness first
-    res = ours()
+    # correctness first (the first default call compiles or loads numba's cache, untimed)
     ref = pin_loop().copy()
-    err_tau = np.max(np.abs(res.tau - ref[:, 6:])) / np.max(np.abs(ref[:, 6:]))
-    err_w = np.max(np.abs(res.base_wrench + ref[:, :6])) / np.max(np.abs(ref[:, :6]))
+
+    def errors(res):
+        err_tau = np.max(np.abs(res.tau - ref[:, 6:])) / np.max(np.abs(ref[:, 6:]))
+        err_w = np.max(np.abs(res.base_wrench + ref[:, :6])) / np.max(np.abs(ref[:, :6]))
+        return err_tau, err_w
+
+    err_tau, err_w = errors(ours())
+    err_tau_np, err_w_np = errors(ours_numpy())
 
     t_ours = median_time(ours, args.repeats)
-    ours_compiled()  # compile or load numba's cache outside the timing
-    t_cc = median_time(ours_compiled, args.repeats)
+    t_np = median_time(ours_numpy, args.repeats)
     t_pin = median_time(pin_loop, max(5, args.repeats // 2 + 1))
 
     print(f"inverse dynamics, 6-joint arm, {T} samples (30 s at 1 kHz), one process")
-    print(f"agreement: ours vs Pinocchio  tau {err_tau:.1e}, base wrench {err_w:.1e} (relative)")
+    print(f"agreement with Pinocchio (relative): ours ({path}) tau {err_tau:.1e}, base "
+          f"wrench {err_w:.1e}; vectorised numpy tau {err_tau_np:.1e}, {err_w_np:.1e}")
     print("moving base (6-DoF twist + acceleration + attitude + gravity):")
-    print(f"  ours (vectorised)     median {t_ours * 1e3:8.1f} ms")
-    print(f"  ours (compiled loop)  median {t_cc * 1e3:8.1f} ms")
-    print(f"  Pinocchio rnea loop   median {t_pin * 1e3:8.1f} ms   "
-          f"pinocchio/ours = {t_pin / t_ours:5.2f} (compiled loop: {t_pin / t_cc:5.2f})")
+    print(f"  ours, default = {path:16s} median {t_ours * 1e3:8.1f} ms")
+    print(f"  ours, vectorised numpy (reference) median {t_np * 1e3:8.1f} ms")
+    print(f"  Pinocchio rnea loop                median {t_pin * 1e3:8.1f} ms")
+    print(f"  headline: pinocchio/ours ({path}) = {t_pin / t_ours:5.2f}   "
+          f"(vectorised numpy: {t_pin / t_np:5.2f})")
     RESULT["rnea_pinocchio_over_ours"] = t_pin / t_ours
     if rtb is None:
         return
@@ -204,7 +216,7 @@ def main() -> None:
 
     print(f"agreement: ours vs RTB (fixed base) tau {err_rtb:.1e}")
     print("fixed base (RTB has no moving base):")
-    print(f"  ours (vectorised)     median {t_fix * 1e3:8.1f} ms")
+    print(f"  ours ({path})  median {t_fix * 1e3:8.1f} ms")
     print(f"  RTB DHRobot.rne       median {t_rtb * 1e3:8.1f} ms   rtb/ours = {t_rtb / t_fix:5.2f}")
 
 

@@ -177,23 +177,140 @@ def test_locked_solve_without_friction():
             assert _rel(lam, (M @ a - f)[locked]) < 1e-10
 
 
-@pytest.mark.parametrize("chain", _chains()[::3])
-def test_rnea_batch_equals_numpy_recursion(chain):
-    """``rnea(implementation="compiled")`` (one kernel loop over samples) = the numpy
-    recursion on 300 random samples of a moving base with gravity, to 1e-12."""
-    rng = np.random.default_rng(chain.n)
-    N, n = 300, chain.n
+def _general_chain(rng, added_mass):
+    """URDF-like chain: joints about / along x, -y, -x and random axes (the kernel's axis
+    permutation), revolute and prismatic, random origins and base transform."""
+    from seamanip.multibody.joints import GeneralJoint
+    from seamanip.multibody.model import Chain
+
+    axes = [[1.0, 0, 0], [0, -1.0, 0], [-1.0, 0, 0], [0, 0, 1.0]]
+    joints, links = [], []
+    for i in range(6):
+        u = axes[i] if i < 4 else rng.normal(size=3)
+        Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        Q *= np.sign(np.linalg.det(Q))
+        T = fr.homogeneous(Q, rng.normal(scale=0.4, size=3))
+        jt = "prismatic" if i in (1, 4) else "revolute"
+        joints.append(GeneralJoint(T, u, jt, float(rng.uniform(-1, 1)), f"j{i}"))
+        MA = None
+        if added_mass:
+            B = rng.normal(size=(6, 6))
+            MA = B @ B.T
+        links.append(Link(float(rng.uniform(0.5, 5.0)), rng.normal(scale=0.3, size=3),
+                          np.diag(rng.uniform(0.2, 0.3, 3)), MA))
+    Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    Q *= np.sign(np.linalg.det(Q))
+    return Chain(tuple(joints), tuple(links), fr.homogeneous(Q, rng.normal(size=3)))
+
+
+def _batch_chains():
+    out = list(_chains())
+    rng = np.random.default_rng(24)
+    for am in (False, True):
+        out.append(pytest.param(_general_chain(rng, am),
+                                id=f"general-axes-{'am' if am else 'rigid'}"))
+    return out
+
+
+#: the input combinations of the compiled path: (name, keyword builder)
+_BATCH_CASES = ("moving", "moving-gravity-base", "moving-no-gravity", "fixed-gravity",
+                "fixed-gravity-base-series", "q-only", "world-gravity-series",
+                "constant-base-attitude")
+
+
+def _batch_inputs(case, rng, N, n):
     q, qd, qdd = (rng.normal(size=(N, n)) for _ in range(3))
     nu, nud = rng.normal(size=(N, 6)), rng.normal(size=(N, 6))
     R = fr.rpy_to_matrix(rng.uniform(-0.4, 0.4, size=(N, 3)))
-    kw = dict(base_twist=nu, base_accel=nud, gravity=G, base_rotation=R)
-    a = rnea(chain, q, qd, qdd, implementation="compiled", **kw)
-    b = rnea(chain, q, qd, qdd, implementation="numpy", **kw)
-    assert _rel(a.tau, b.tau) < REL and _rel(a.base_wrench, b.base_wrench) < REL
-    c = rnea(chain, q, implementation="compiled",
-             **{k: v for k, v in kw.items() if k != "base_accel"})  # qd = qdd = 0
-    d = rnea(chain, q, implementation="numpy",
-             **{k: v for k, v in kw.items() if k != "base_accel"})
-    assert _rel(c.tau, d.tau) < REL
+    gb = rng.normal(scale=5.0, size=(N, 3))
+    if case == "moving":
+        return (q, qd, qdd), dict(base_twist=nu, base_accel=nud, gravity=G, base_rotation=R)
+    if case == "moving-gravity-base":
+        return (q, qd, qdd), dict(base_twist=nu, base_accel=nud, gravity_base=G,
+                                  base_rotation=R)  # gravity_base wins over the rotation
+    if case == "moving-no-gravity":
+        return (q, qd, qdd), dict(base_twist=nu, base_accel=nud, gravity=None,
+                                  base_rotation=R)
+    if case == "fixed-gravity":
+        return (q, qd, qdd), {}
+    if case == "fixed-gravity-base-series":
+        return (q, qd, None), dict(gravity_base=gb)
+    if case == "q-only":
+        return (q, None, None), dict(base_rotation=R)
+    if case == "world-gravity-series":  # time-varying world gravity and attitude
+        return (q, qd, qdd), dict(base_twist=nu, gravity=gb, base_rotation=R)
+    if case == "constant-base-attitude":  # one rotation for all samples, base at rest
+        return (q, None, qdd), dict(base_accel=nud, base_rotation=R[0])
+    raise AssertionError(case)
+
+
+@pytest.mark.parametrize("chain", _batch_chains())
+def test_rnea_batch_equals_numpy_recursion(chain):
+    """``rnea(implementation="compiled")`` (:func:`kernels.rnea_batch`, z-axis joint
+    frames) = the numpy recursion on 300 random samples, to 1e-12 relative, for every
+    input combination: moving base with world gravity and attitude, gravity in base axes
+    (constant and per sample), no gravity, fixed base, ``qd = qdd = 0``, a time-varying
+    world gravity, one constant attitude."""
+    rng = np.random.default_rng(chain.n)
+    N, n = 300, chain.n
+    for case in _BATCH_CASES:
+        args, kw = _batch_inputs(case, rng, N, n)
+        a = rnea(chain, *args, implementation="compiled", **kw)
+        b = rnea(chain, *args, implementation="numpy", **kw)
+        assert a.tau.shape == b.tau.shape and a.base_wrench.shape == b.base_wrench.shape
+        assert _rel(a.tau, b.tau) < REL, case
+        assert _rel(a.base_wrench, b.base_wrench) < REL, case
     with pytest.raises(ValueError, match="f_ext"):
-        rnea(chain, q, implementation="compiled", f_ext=np.zeros((N, n, 6)))
+        rnea(chain, args[0], implementation="compiled", f_ext=np.zeros((N, n, 6)))
+
+
+def test_rnea_auto_dispatch_and_shapes():
+    """The default ``implementation="auto"``: the compiled kernel from
+    ``COMPILED_MIN_SAMPLES`` samples on (equal to the reference to 1e-12), the reference
+    below it and with ``f_ext`` (bit for bit); leading shapes broadcast as in the
+    reference."""
+    from seamanip.dynamics import rnea as rn
+
+    chain = _chains()[3].values[0]
+    rng = np.random.default_rng(25)
+    n = chain.n
+    calls = []
+    real = dk.rnea_batch
+
+    def spy(*a):
+        calls.append(a[2].shape[0])
+        return real(*a)
+
+    dk.rnea_batch = spy
+    try:
+        for N in (1, rn.COMPILED_MIN_SAMPLES - 1, rn.COMPILED_MIN_SAMPLES, 500):
+            args, kw = _batch_inputs("moving", rng, N, n)
+            a = rnea(chain, *args, **kw)
+            b = rnea(chain, *args, implementation="numpy", **kw)
+            if N < rn.COMPILED_MIN_SAMPLES:
+                assert not calls
+                assert np.array_equal(a.tau, b.tau)
+                assert np.array_equal(a.base_wrench, b.base_wrench)
+            else:
+                assert calls.pop() == N
+                assert _rel(a.tau, b.tau) < REL and _rel(a.base_wrench, b.base_wrench) < REL
+        args, kw = _batch_inputs("moving", rng, 200, n)
+        fe = rng.normal(size=(200, n, 6))
+        a = rnea(chain, *args, f_ext=fe, **kw)  # f_ext: the reference
+        assert not calls
+        assert np.array_equal(a.tau, rnea(chain, *args, f_ext=fe, implementation="numpy",
+                                          **kw).tau)
+        # (10, 20) samples: a constant q against a time-varying base, one base attitude
+        q = rng.normal(size=n)
+        nu = rng.normal(size=(10, 20, 6))
+        kw = dict(base_twist=nu, base_accel=nu[::-1], base_rotation=_rot(rng))
+        qd = rng.normal(size=(20, n))
+        a = rnea(chain, q, qd, None, **kw)
+        assert calls.pop() == 200
+        b = rnea(chain, q, qd, None, implementation="numpy", **kw)
+        assert a.tau.shape == (10, 20, n) and a.base_wrench.shape == (10, 20, 6)
+        assert _rel(a.tau, b.tau) < REL and _rel(a.base_wrench, b.base_wrench) < REL
+    finally:
+        dk.rnea_batch = real
+    with pytest.raises(ValueError, match="implementation"):
+        rnea(chain, np.zeros(n), implementation="fast")

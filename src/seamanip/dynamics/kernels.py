@@ -63,6 +63,7 @@ __all__ = [
     "mass_matrix",
     "floating_terms",
     "rnea",
+    "pack_rnea",
     "rnea_batch",
     "lu_solve",
     "kkt_solve",
@@ -441,40 +442,6 @@ def rnea(cp: Array, q: Array, qd: Array, qdd: Array, v0: Array, a0: Array, R: Ar
 
 
 @nb.njit(cache=True)
-def rnea_batch(cp: Array, Q: Array, QD: Array, QDD: Array, V0: Array, A0: Array, G0: Array,
-               TAU: Array, W: Array) -> None:
-    """:func:`rnea` over ``N`` samples in one call, gravity given in base axes.
-
-    Parameters
-    ----------
-    cp : ndarray (n, 117)
-        Chain table.
-    Q, QD, QDD : ndarray (N, n)
-        Joint positions, velocities, accelerations.
-    V0, A0 : ndarray (N, 6)
-        Base twist ``nu`` and ``nu_dot`` (body axes).
-    G0 : ndarray (N, 3)
-        Gravity in base axes [m/s^2] (zeros: none).
-    TAU : ndarray (N, n)
-        Filled with the joint torques / forces.
-    W : ndarray (N, 6)
-        Filled with the wrench the chain exerts on the base (base axes, about its origin).
-
-    Returns
-    -------
-    None
-    """
-    n = cp.shape[0]
-    Xs = np.empty((n, 6, 6))
-    fB = np.empty(6)
-    for k in range(Q.shape[0]):
-        Rs = _transforms(cp, Q[k], Xs)
-        _rnea(cp, Xs, Rs, Q[k], QD[k], QDD[k], V0[k], A0[k], G0[k], TAU[k], fB)
-        for b in range(6):
-            W[k, b] = -fB[b]
-
-
-@nb.njit(cache=True)
 def floating_terms(cp: Array, q: Array, qd: Array, nu: Array, IB: Array, IB_rigid: Array,
                    R: Array, gravity: Array, M: Array, h: Array) -> None:
     """Mass matrix and bias of a free-floating base with the chain, in one pass.
@@ -542,6 +509,298 @@ def floating_terms(cp: Array, q: Array, qd: Array, nu: Array, IB: Array, IB_rigi
     h[5] = fB[5] + ((wx * ph[4] - wy * ph[3]) + (vx * ph[1] - vy * ph[0]))
     for r in range(6):
         h[r] -= IB_rigid[r, 0] * g0[0] + IB_rigid[r, 1] * g0[1] + IB_rigid[r, 2] * g0[2]
+
+
+# ----------------------------------------------------------------- RNEA over many samples
+# joint-frame table of rnea_batch (pack_rnea), one row per joint
+Z_REV, Z_OFF, Z_RC, Z_PC, Z_I, Z_IG = 0, 1, 2, 11, 14, 50
+_NZ = 68
+
+
+def _axis_frame(k: int) -> Array:
+    """Rotation whose columns are ``e_{k+1}, e_{k+2}, e_k``: a frame with z along ``e_k``."""
+    P = np.zeros((3, 3))
+    for col, row in enumerate(((k + 1) % 3, (k + 2) % 3, k)):
+        P[row, col] = 1.0
+    return P
+
+
+def pack_rnea(chain: Chain) -> Array:
+    """Constants of a chain for :func:`rnea_batch` (cached on the chain; layout ``Z_*``).
+
+    The frames of :func:`seamanip.dynamics.rnea._rnea_chunk` (joint ``i``'s frame before
+    and after its motion), each turned by a cyclic permutation of its axes so that the
+    joint axis is z: every joint is then a rotation about (or translation along) z, and the
+    pose of each joint frame in the previous one is a constant rotation and translation.
+
+    Parameters
+    ----------
+    chain : Chain
+        Any serial chain of revolute and prismatic joints (rigid + added mass links).
+
+    Returns
+    -------
+    ndarray, shape (n, 68)
+        Per joint: revolute flag, joint-variable offset, the rotation ``Rc`` (row-major)
+        and position ``pc`` of the joint frame in the previous joint's moved frame (joint
+        1: in the base), the total 6x6 inertia and the rigid inertia's first three columns
+        (acted on by gravity, 6x3 row-major), both in the moved joint frame.
+    """
+    cached = chain.__dict__.get("_nb_rnea")
+    if cached is not None:
+        return cached
+    from seamanip.dynamics.rnea import _chain_data
+
+    cd = _chain_data(chain)
+    zt = np.zeros((chain.n, _NZ))
+    P_prev = np.eye(3)
+    for i, jd in enumerate(cd.joints):
+        P = _axis_frame(jd.axis)
+        B = np.kron(np.eye(2), P)
+        Rc, pc = jd.Tc[:3, :3], jd.Tc[:3, 3]
+        row = zt[i]
+        row[Z_REV] = 1.0 if jd.revolute else 0.0
+        row[Z_OFF] = jd.qoff
+        row[Z_RC:Z_RC + 9] = (P_prev.T @ Rc @ P).ravel()
+        row[Z_PC:Z_PC + 3] = P_prev.T @ pc
+        row[Z_I:Z_I + 36] = (B.T @ jd.IJ @ B).ravel()  # a permutation: exact
+        row[Z_IG:Z_IG + 18] = (B.T @ jd.IrgJ @ P).ravel()
+        P_prev = P
+    zt.flags.writeable = False
+    object.__setattr__(chain, "_nb_rnea", zt)
+    return zt
+
+
+@nb.njit(cache=True)
+def rnea_batch(zt: Array, added_mass: bool, Q: Array, QD: Array, QDD: Array, V0: Array,
+               A0: Array, G: Array, RB: Array, TAU: Array, W: Array) -> None:
+    """Inverse dynamics on a moving base over ``N`` samples (``dynamics.rnea.rnea``).
+
+    The recursion of :func:`seamanip.dynamics.rnea._rnea_chunk` one sample at a time, in
+    joint frames with the joint axis along z (:func:`pack_rnea`): between frames a
+    constant 3x3 rotation and translation, then a rotation about z (two rows) or a
+    translation along z; scalar locals, no allocation inside the sample loop. Without
+    added mass gravity is the fictitious base acceleration ``-[g; 0]``, with it gravity is
+    carried as its own vector and acts on the rigid inertia only (as the reference does).
+
+    Parameters
+    ----------
+    zt : ndarray (n, 68)
+        Joint-frame table (:func:`pack_rnea`).
+    added_mass : bool
+        Whether any link has added mass (``chain.has_added_mass``).
+    Q : ndarray (N, n)
+        Joint positions.
+    QD, QDD : ndarray (N, n) or (0, n)
+        Joint velocities and accelerations; zero rows: zero.
+    V0, A0 : ndarray (N, 6) or (0, 6)
+        Base twist ``nu`` and ``nu_dot`` (body axes); zero rows: zero.
+    G : ndarray (N, 3), (1, 3) or (0, 3)
+        Gravity [m/s^2]: in base axes if ``RB`` has no rows, else in world axes; one row:
+        the same for all samples; zero rows: none.
+    RB : ndarray (N, 3, 3) or (0, 3, 3)
+        Base body-to-world rotations that turn ``G`` into base axes (``R^T g``).
+    TAU : ndarray (N, n)
+        Filled with the joint torques / forces.
+    W : ndarray (N, 6)
+        Filled with the wrench the chain exerts on the base (base axes, about its origin).
+
+    Returns
+    -------
+    None
+    """
+    n = zt.shape[0]
+    N = Q.shape[0]
+    F = np.empty((n, 6))
+    CS = np.empty((n, 2))
+    has_qd = QD.shape[0] > 0
+    has_qdd = QDD.shape[0] > 0
+    has_v = V0.shape[0] > 0
+    has_a = A0.shape[0] > 0
+    has_g = G.shape[0] > 0
+    g_rows = G.shape[0] > 1
+    rotate_g = RB.shape[0] > 0
+    for k in range(N):
+        # base state: v = [vx vy vz | wx wy wz], a = [ax ay az | bx by bz], gravity g
+        vx = vy = vz = wx = wy = wz = 0.0
+        ax = ay = az = bx = by = bz = 0.0
+        gx = gy = gz = 0.0
+        if has_v:
+            vx, vy, vz = V0[k, 0], V0[k, 1], V0[k, 2]
+            wx, wy, wz = V0[k, 3], V0[k, 4], V0[k, 5]
+        if has_a:
+            ax, ay, az = A0[k, 0], A0[k, 1], A0[k, 2]
+            bx, by, bz = A0[k, 3], A0[k, 4], A0[k, 5]
+        if has_g:
+            kg = k if g_rows else 0
+            gx, gy, gz = G[kg, 0], G[kg, 1], G[kg, 2]
+            if rotate_g:
+                R = RB[k]
+                tx = R[0, 0] * gx + R[1, 0] * gy + R[2, 0] * gz
+                ty = R[0, 1] * gx + R[1, 1] * gy + R[2, 1] * gz
+                gz = R[0, 2] * gx + R[1, 2] * gy + R[2, 2] * gz
+                gx, gy = tx, ty
+            if not added_mass:
+                ax -= gx
+                ay -= gy
+                az -= gz
+        for i in range(n):
+            row = zt[i]
+            qv = Q[k, i] + row[Z_OFF]
+            # to the joint frame: v_lin' = Rc^T (v_lin + w x pc), w' = Rc^T w
+            r00, r01, r02 = row[Z_RC], row[Z_RC + 1], row[Z_RC + 2]
+            r10, r11, r12 = row[Z_RC + 3], row[Z_RC + 4], row[Z_RC + 5]
+            r20, r21, r22 = row[Z_RC + 6], row[Z_RC + 7], row[Z_RC + 8]
+            px, py, pz = row[Z_PC], row[Z_PC + 1], row[Z_PC + 2]
+            tx = vx + (wy * pz - wz * py)
+            ty = vy + (wz * px - wx * pz)
+            tz = vz + (wx * py - wy * px)
+            vx = r00 * tx + r10 * ty + r20 * tz
+            vy = r01 * tx + r11 * ty + r21 * tz
+            vz = r02 * tx + r12 * ty + r22 * tz
+            tx, ty, tz = wx, wy, wz
+            wx = r00 * tx + r10 * ty + r20 * tz
+            wy = r01 * tx + r11 * ty + r21 * tz
+            wz = r02 * tx + r12 * ty + r22 * tz
+            tx = ax + (by * pz - bz * py)
+            ty = ay + (bz * px - bx * pz)
+            tz = az + (bx * py - by * px)
+            ax = r00 * tx + r10 * ty + r20 * tz
+            ay = r01 * tx + r11 * ty + r21 * tz
+            az = r02 * tx + r12 * ty + r22 * tz
+            tx, ty, tz = bx, by, bz
+            bx = r00 * tx + r10 * ty + r20 * tz
+            by = r01 * tx + r11 * ty + r21 * tz
+            bz = r02 * tx + r12 * ty + r22 * tz
+            if added_mass:
+                tx, ty, tz = gx, gy, gz
+                gx = r00 * tx + r10 * ty + r20 * tz
+                gy = r01 * tx + r11 * ty + r21 * tz
+                gz = r02 * tx + r12 * ty + r22 * tz
+            qdi = QD[k, i] if has_qd else 0.0
+            qddi = QDD[k, i] if has_qdd else 0.0
+            if row[Z_REV] > 0.5:
+                c = math.cos(qv)
+                s = math.sin(qv)
+                CS[i, 0] = c
+                CS[i, 1] = s
+                # Rz(qv)^T on every vector: x' = c x + s y, y' = c y - s x
+                tx = c * vx + s * vy
+                vy = c * vy - s * vx
+                vx = tx
+                tx = c * wx + s * wy
+                wy = c * wy - s * wx
+                wx = tx
+                tx = c * ax + s * ay
+                ay = c * ay - s * ax
+                ax = tx
+                tx = c * bx + s * by
+                by = c * by - s * bx
+                bx = tx
+                if added_mass:
+                    tx = c * gx + s * gy
+                    gy = c * gy - s * gx
+                    gx = tx
+                # v += S qd, a += v x (S qd) + S qdd with S = [0; e_z]
+                wz += qdi
+                ax += qdi * vy
+                ay -= qdi * vx
+                bx += qdi * wy
+                by -= qdi * wx
+                bz += qddi
+            else:
+                CS[i, 0] = qv
+                # translation by qv e_z: v_lin' = v_lin - qv e_z x w
+                vx += qv * wy
+                vy -= qv * wx
+                ax += qv * by
+                ay -= qv * bx
+                # v += S qd, a += v x (S qd) + S qdd with S = [e_z; 0]
+                vz += qdi
+                ax += qdi * wy
+                ay -= qdi * wx
+                az += qddi
+            # f = I a + v x* (I v) (- I_rigid [g; 0])
+            for r in range(6):
+                o = Z_I + 6 * r
+                F[i, r] = (row[o] * ax + row[o + 1] * ay + row[o + 2] * az
+                           + row[o + 3] * bx + row[o + 4] * by + row[o + 5] * bz)
+            o = Z_I
+            h0 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+                  + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+            o += 6
+            h1 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+                  + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+            o += 6
+            h2 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+                  + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+            o += 6
+            h3 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+                  + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+            o += 6
+            h4 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+                  + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+            o += 6
+            h5 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+                  + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+            F[i, 0] += wy * h2 - wz * h1
+            F[i, 1] += wz * h0 - wx * h2
+            F[i, 2] += wx * h1 - wy * h0
+            F[i, 3] += (wy * h5 - wz * h4) + (vy * h2 - vz * h1)
+            F[i, 4] += (wz * h3 - wx * h5) + (vz * h0 - vx * h2)
+            F[i, 5] += (wx * h4 - wy * h3) + (vx * h1 - vy * h0)
+            if added_mass:
+                for r in range(6):
+                    o = Z_IG + 3 * r
+                    F[i, r] -= row[o] * gx + row[o + 1] * gy + row[o + 2] * gz
+        # backward: f_i += child's force, tau_i = S^T f_i, then to the parent frame
+        fx = fy = fz = nx = ny = nz = 0.0
+        for i in range(n - 1, -1, -1):
+            row = zt[i]
+            fx += F[i, 0]
+            fy += F[i, 1]
+            fz += F[i, 2]
+            nx += F[i, 3]
+            ny += F[i, 4]
+            nz += F[i, 5]
+            if row[Z_REV] > 0.5:
+                TAU[k, i] = nz
+                c = CS[i, 0]
+                s = CS[i, 1]
+                # Rz(qv): x' = c x - s y, y' = s x + c y
+                tx = c * fx - s * fy
+                fy = s * fx + c * fy
+                fx = tx
+                tx = c * nx - s * ny
+                ny = s * nx + c * ny
+                nx = tx
+            else:
+                TAU[k, i] = fz
+                qv = CS[i, 0]
+                # n += qv e_z x f_lin
+                nx -= qv * fy
+                ny += qv * fx
+            # force transform to the previous frame: f' = Rc f, n' = Rc n + pc x f'
+            r00, r01, r02 = row[Z_RC], row[Z_RC + 1], row[Z_RC + 2]
+            r10, r11, r12 = row[Z_RC + 3], row[Z_RC + 4], row[Z_RC + 5]
+            r20, r21, r22 = row[Z_RC + 6], row[Z_RC + 7], row[Z_RC + 8]
+            px, py, pz = row[Z_PC], row[Z_PC + 1], row[Z_PC + 2]
+            tx = r00 * fx + r01 * fy + r02 * fz
+            ty = r10 * fx + r11 * fy + r12 * fz
+            tz = r20 * fx + r21 * fy + r22 * fz
+            fx, fy, fz = tx, ty, tz
+            tx = r00 * nx + r01 * ny + r02 * nz
+            ty = r10 * nx + r11 * ny + r12 * nz
+            tz = r20 * nx + r21 * ny + r22 * nz
+            nx = tx + (py * fz - pz * fy)
+            ny = ty + (pz * fx - px * fz)
+            nz = tz + (px * fy - py * fx)
+        W[k, 0] = -fx
+        W[k, 1] = -fy
+        W[k, 2] = -fz
+        W[k, 3] = -nx
+        W[k, 4] = -ny
+        W[k, 5] = -nz
 
 
 # --------------------------------------------------------------------------- solvers

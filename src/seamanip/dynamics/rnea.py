@@ -96,6 +96,7 @@ class _JointData:
     S: Array  # (6,) motion subspace in link coordinates
     I: Array  # (6, 6) total (rigid + added) inertia, link coordinates
     # joint-frame form used by the fast RNEA
+    Tc: Array  # (4, 4) pose of J_i in J'_{i-1} (joint 1: in the base), constant
     Xc: Array  # (6, 6) motion transform J'_{i-1} (or base) -> J_i, constant
     XcT: Array  # its transpose: force transform J_i -> J'_{i-1}
     IJ: Array  # (6, 6) total inertia in J'_i coordinates
@@ -177,6 +178,7 @@ def _chain_data(chain: Chain) -> _ChainData:
                 p2=p2,
                 S=np.array(jt.motion_subspace),
                 I=lk.spatial_inertia(),
+                Tc=Tc,
                 Xc=Xc,
                 XcT=np.ascontiguousarray(Xc.T),
                 IJ=IJ,
@@ -539,6 +541,7 @@ class _Prepared(NamedTuple):
     a0: Array | None
     g0: Array | None
     fext: Array | None
+    rot: Array | None = None  # (N, 3, 3) base attitude, only when asked for
 
 
 def _prepare(
@@ -551,6 +554,7 @@ def _prepare(
     base_accel: ArrayLike | None,
     g_base: Array | None,
     f_ext: ArrayLike | None,
+    rotation: Array | None = None,
 ) -> _Prepared:
     if not isinstance(chain, Chain):
         raise TypeError(f"{fn}: chain must be a Chain, got {type(chain).__name__}")
@@ -566,6 +570,8 @@ def _prepare(
     shapes += [x.shape[:-1] for x in (qda, qdda, v0, a0, g_base) if x is not None]
     if fe is not None:
         shapes.append(fe.shape[:-2])
+    if rotation is not None:
+        shapes.append(rotation.shape[:-2])
     try:
         batch = np.broadcast_shapes(*shapes)
     except ValueError as exc:
@@ -588,6 +594,7 @@ def _prepare(
         flat(a0, (6,)),
         flat(g_base, (3,)),
         flat(fe, (n, 6)),
+        flat(rotation, (3, 3)),
     )
 
 
@@ -607,6 +614,84 @@ class InverseDynamics(NamedTuple):
     base_wrench: Array
 
 
+#: samples from which ``rnea(..., implementation="auto")`` (the default) takes the compiled
+#: kernel: measured on the 6-joint arm of ``benchmarks/bench_rnea.py`` it is faster than
+#: the vectorised numpy recursion from about 20 samples on (2.0x at 64, 3.5x at 30 001);
+#: shorter calls (single-sample ODE right-hand sides) stay on the reference
+COMPILED_MIN_SAMPLES = 64
+
+_announced = False
+
+
+def _batch_size(*shaped: tuple[ArrayLike | None, int]) -> int | None:
+    """Sample count of ``(input, trailing ndim)`` pairs; None if they do not broadcast.
+
+    (The reference path then reports the bad shapes.)
+    """
+    shapes = []
+    for x, tail in shaped:
+        if x is not None:
+            sh = np.shape(x)
+            shapes.append(sh[: max(len(sh) - tail, 0)])
+    try:
+        return int(np.prod(np.broadcast_shapes(*shapes), dtype=int))
+    except ValueError:
+        return None
+
+
+def _rnea_compiled(
+    chain: Chain,
+    q: ArrayLike,
+    qd: ArrayLike | None,
+    qdd: ArrayLike | None,
+    base_twist: ArrayLike | None,
+    base_accel: ArrayLike | None,
+    gravity: ArrayLike | None,
+    base_rotation: ArrayLike | None,
+    gravity_base: ArrayLike | None,
+) -> InverseDynamics:
+    """:func:`rnea` through :func:`seamanip.dynamics.kernels.rnea_batch` (no ``f_ext``).
+
+    The base attitude goes to the kernel, which turns the world gravity into base axes
+    per sample; absent inputs are passed as arrays without rows (zero).
+    """
+    global _announced
+    from seamanip.dynamics import kernels as dk
+
+    fn = "rnea"
+    rotation = None
+    if gravity_base is None and base_rotation is not None and gravity is not None:
+        g = _arr(gravity, (3,), "gravity", fn)
+        rotation = _arr(base_rotation, (3, 3), "base_rotation", fn)
+    else:
+        g = gravity_in_base(gravity, base_rotation, gravity_base)
+    g_const = g is not None and g.ndim == 1
+    P = _prepare(chain, fn, q, qd, qdd, base_twist, base_accel, None if g_const else g, None,
+                 rotation)
+    N, n = P.q.shape
+    if not _announced:
+        from seamanip.kernel_cache import announce_compile
+
+        announce_compile(dk.rnea_batch, "the inverse-dynamics kernel", "about 10 s")
+        _announced = True
+
+    def rows(x: Array | None, m: int) -> Array:
+        return np.empty((0, m)) if x is None else x
+
+    if g is None:
+        G = np.empty((0, 3))
+    elif g_const:
+        G = np.ascontiguousarray(g[None, :])
+    else:
+        G = P.g0
+    R = np.empty((0, 3, 3)) if P.rot is None else P.rot
+    tau = np.empty((N, n))
+    w = np.empty((N, 6))
+    dk.rnea_batch(dk.pack_rnea(chain), chain.has_added_mass, P.q, rows(P.qd, n),
+                  rows(P.qdd, n), rows(P.v0, 6), rows(P.a0, 6), G, R, tau, w)
+    return InverseDynamics(tau.reshape(P.batch + (n,)), w.reshape(P.batch + (6,)))
+
+
 def rnea(
     chain: Chain,
     q: ArrayLike,
@@ -619,7 +704,7 @@ def rnea(
     base_rotation: ArrayLike | None = None,
     gravity_base: ArrayLike | None = None,
     f_ext: ArrayLike | None = None,
-    implementation: str = "numpy",
+    implementation: str = "auto",
 ) -> InverseDynamics:
     """Inverse dynamics of a chain on a moving base (recursive Newton-Euler).
 
@@ -643,43 +728,40 @@ def rnea(
         Gravity in base axes (overrides ``gravity`` and ``base_rotation``).
     f_ext : array_like, shape (..., n, 6), optional
         External wrench on each link, link axes, about the link origin [N, N m].
-    implementation : {"numpy", "compiled"}
-        ``"numpy"`` (default): this module's recursion vectorised over the samples (the
-        reference); ``"compiled"``: :func:`seamanip.dynamics.kernels.rnea_batch` (numba,
-        one loop over the samples, no ``f_ext``; tested equal to the reference to 1e-12).
-        Measured on 30 001 samples of a 6-joint arm the vectorised numpy recursion is the
-        faster (2.4 vs 3.7 us per sample, ``benchmarks/bench_rnea.py``), so it stays
-        the default.
+    implementation : {"auto", "numpy", "compiled"}
+        ``"numpy"``: this module's recursion vectorised over the samples (the reference);
+        ``"compiled"``: :func:`seamanip.dynamics.kernels.rnea_batch` (numba, one loop over
+        the samples in z-axis joint frames, no ``f_ext``; tested equal to the reference to
+        1e-12 relative). ``"auto"`` (default): the compiled kernel for calls of at least
+        :data:`COMPILED_MIN_SAMPLES` (64) samples without ``f_ext``, the reference
+        otherwise. On 30 001 samples of a 6-joint arm on a moving base the kernel takes
+        about 0.35 us per sample against 1.4 us for the vectorised recursion
+        (``benchmarks/bench_rnea.py``).
 
     Returns
     -------
     InverseDynamics
         ``(tau, base_wrench)``; see the module docstring for the sign convention.
     """
-    if implementation not in ("numpy", "compiled"):
-        raise ValueError(f"rnea: implementation = {implementation!r}; allowed 'numpy' or "
-                         "'compiled'")
+    if implementation not in ("auto", "numpy", "compiled"):
+        raise ValueError(f"rnea: implementation = {implementation!r}; allowed 'auto', "
+                         "'numpy' or 'compiled'")
+    if implementation == "compiled" and f_ext is not None:
+        raise ValueError("rnea: implementation 'compiled' takes no f_ext; use 'numpy' "
+                         "or 'auto'")
+    if implementation == "auto" and f_ext is None:
+        N = _batch_size((q, 1), (qd, 1), (qdd, 1), (base_twist, 1), (base_accel, 1),
+                        (gravity_base, 1) if gravity_base is not None else (gravity, 1),
+                        (base_rotation if gravity_base is None else None, 2))
+        if N is not None and N >= COMPILED_MIN_SAMPLES:
+            implementation = "compiled"
+    if implementation == "compiled":
+        return _rnea_compiled(chain, q, qd, qdd, base_twist, base_accel, gravity,
+                              base_rotation, gravity_base)
     g_base = gravity_in_base(gravity, base_rotation, gravity_base)
     P = _prepare(chain, "rnea", q, qd, qdd, base_twist, base_accel, g_base, f_ext)
-    N = P.q.shape[0]
-    if implementation == "compiled" and P.fext is not None:
-        raise ValueError("rnea: implementation 'compiled' takes no f_ext; use 'numpy'")
-    if implementation == "compiled":
-        from seamanip.dynamics import kernels as dk
-
-        n = chain.n
-
-        def full(x: Array | None, m: int) -> Array:
-            return np.zeros((N, m)) if x is None else np.ascontiguousarray(x, dtype=float)
-
-        tau = np.empty((N, n))
-        w = np.empty((N, 6))
-        dk.rnea_batch(dk.pack_chain(chain), full(P.q, n), full(P.qd, n), full(P.qdd, n),
-                      full(P.v0, 6), full(P.a0, 6), full(P.g0, 3), tau, w)
-        return InverseDynamics(tau.reshape(P.batch + (n,)), w.reshape(P.batch + (6,)))
     tau, fB = _rnea_flat(_chain_data(chain), P.q, P.qd, P.qdd, P.v0, P.a0, P.g0, P.fext)
     return InverseDynamics(tau.reshape(P.batch + (chain.n,)), (-fB).reshape(P.batch + (6,)))
-
 
 
 def link_twists(
