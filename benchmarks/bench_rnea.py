@@ -186,9 +186,9 @@ def main() -> None:
     print(f"agreement with Pinocchio (relative): ours ({path}) tau {err_tau:.1e}, base "
           f"wrench {err_w:.1e}; vectorised numpy tau {err_tau_np:.1e}, {err_w_np:.1e}")
     print("moving base (6-DoF twist + acceleration + attitude + gravity):")
-    print(f"  ours, default = {path:16s} median {t_ours * 1e3:8.1f} ms")
-    print(f"  ours, vectorised numpy (reference) median {t_np * 1e3:8.1f} ms")
-    print(f"  Pinocchio rnea loop                median {t_pin * 1e3:8.1f} ms")
+    for label, tm in ((f"ours, default ({path})", t_ours),
+                      ("ours, vectorised numpy (reference)", t_np), ("Pinocchio rnea loop", t_pin)):
+        print(f"  {label:36s} median {tm * 1e3:8.1f} ms")
     print(f"  headline: pinocchio/ours ({path}) = {t_pin / t_ours:5.2f}   "
           f"(vectorised numpy: {t_pin / t_np:5.2f})")
     RESULT["rnea_pinocchio_over_ours"] = t_pin / t_ours

@@ -14,6 +14,10 @@ Algorithms*: CRBA Table 6.2, RNEA Table 5.1):
   on the base), as :func:`seamanip.dynamics.rnea.rnea`; with it the paper's RNEA split of
   the joint torques (velocity products, gravity, base-acceleration parts) is one call per
   part; :func:`mass_matrix`: the fixed-base ``M(q)``;
+* :func:`rnea_batch`: the same inverse dynamics over many samples in one call, on its own
+  table (:func:`pack_rnea`: the reference recursion's joint frames turned so that every
+  joint moves about / along z, a constant rotation and translation between them); the
+  default of :func:`seamanip.dynamics.rnea.rnea` from ``COMPILED_MIN_SAMPLES`` samples;
 * :func:`lu_solve`, :func:`kkt_solve`, :func:`stick_slip_solve`: a small dense solver
   (Gaussian elimination with partial pivoting, what LAPACK's ``dgesv`` does), the
   equality-constrained solve of ``M a = f + E lambda``, ``E^T a = target``, and the

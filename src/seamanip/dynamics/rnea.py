@@ -48,8 +48,12 @@ Outputs
 
 Written by hand (Pinocchio exists, and is the test oracle) because Pinocchio's inertia
 type cannot hold a 6x6 added-mass matrix and a Python loop over 30 001 Pinocchio calls
-is slower than one vectorised pass (``benchmarks/bench_rnea.py``: about 2.3x). A single
-sample (an ODE right-hand side) takes a lighter path with whole 6x6 transforms.
+is slower than one vectorised pass (``benchmarks/bench_rnea.py``: about 2.5x). A single
+sample (an ODE right-hand side) takes a lighter path with whole 6x6 transforms. This
+numpy recursion is the reference; :func:`rnea` by default hands calls of
+:data:`COMPILED_MIN_SAMPLES` samples or more to the compiled kernel
+:func:`seamanip.dynamics.kernels.rnea_batch` (the same recursion in the same joint frames,
+one sample at a time; about 7x Pinocchio's loop on that benchmark).
 """
 
 from __future__ import annotations
@@ -615,9 +619,10 @@ class InverseDynamics(NamedTuple):
 
 
 #: samples from which ``rnea(..., implementation="auto")`` (the default) takes the compiled
-#: kernel: measured on the 6-joint arm of ``benchmarks/bench_rnea.py`` it is faster than
-#: the vectorised numpy recursion from about 20 samples on (2.0x at 64, 3.5x at 30 001);
-#: shorter calls (single-sample ODE right-hand sides) stay on the reference
+#: kernel. On the 6-joint arm of ``benchmarks/bench_rnea.py`` the kernel is the faster at
+#: every size measured (wall time per call: 3x at 1 sample, 8x at 64, 2.6x in CPU time at
+#: 30 001); shorter calls stay on the reference so that callers stepping an ODE one sample
+#: at a time keep their results bit for bit
 COMPILED_MIN_SAMPLES = 64
 
 _announced = False
@@ -735,8 +740,8 @@ def rnea(
         1e-12 relative). ``"auto"`` (default): the compiled kernel for calls of at least
         :data:`COMPILED_MIN_SAMPLES` (64) samples without ``f_ext``, the reference
         otherwise. On 30 001 samples of a 6-joint arm on a moving base the kernel takes
-        about 0.35 us per sample against 1.4 us for the vectorised recursion
-        (``benchmarks/bench_rnea.py``).
+        0.59 us per sample against 1.56 us for the vectorised recursion and 4.1 us for
+        Pinocchio's ``rnea`` looped from Python (``benchmarks/bench_rnea.py``, CPU time).
 
     Returns
     -------
