@@ -132,3 +132,48 @@ def test_checkpoints_are_prefixes():
     last = seen[-1]
     for r in seen[:-1]:
         np.testing.assert_array_equal(r.x, last.x[: r.x.shape[0]])
+
+
+@pytest.mark.parametrize("method", ["fixed", "adaptive"])
+def test_recording_preallocates_and_checkpoints_are_views(method):
+    """Times, states, held inputs and outputs go into buffers sized before the run: every
+    checkpoint's Run is views of them (no copies), and the buffers never grew."""
+    seen = []
+
+    def pd(t, m):
+        return {"F": [-0.5 * m["x"][0]], "setpoint": [0.1 * t]}
+
+    from seamanip.control.sensors import Sensor
+
+    kw = dict(method="fixed", step=0.01) if method == "fixed" else dict(rk_method="RK45")
+    run = simulate(osc(), [1.0, 0.0], 3.0, dt_out=0.1, controllers=[(pd, 10.0)],
+                   sensors=[Sensor("x")], on_checkpoint=seen.append, checkpoint_every_s=0.0,
+                   **kw)
+    assert run.t.shape == (31,) and run.x.shape == (31, 2)
+    assert set(run.inputs) == {"F", "setpoint"} and run.inputs["setpoint"].shape == (31, 1)
+    assert run.outputs and all(v.shape[0] == 31 for v in run.outputs.values())
+    np.testing.assert_array_equal(run.inputs["setpoint"][:, 0], 0.1 * run.t)
+    for name in ("t", "x"):
+        base = getattr(run, name).base
+        assert base is not None and base.shape[0] == 31  # exactly the samples: no growth
+    assert len(seen) >= 2
+    for r in seen:
+        n = r.t.size
+        assert np.shares_memory(r.x, run.x) and np.shares_memory(r.t, run.t)
+        for k, v in r.inputs.items():
+            assert np.shares_memory(v, run.inputs[k])
+            np.testing.assert_array_equal(v, run.inputs[k][:n])
+        for k, v in r.outputs.items():
+            assert np.shares_memory(v, run.outputs[k])
+        np.testing.assert_array_equal(r.x, run.x[:n])
+
+
+def test_a_signal_first_held_later_is_nan_before():
+    """An internal signal a controller writes from its second tick on is NaN before."""
+    def late(t, m):
+        return {"F": [0.0]} if t < 0.5 else {"F": [0.0], "mode": [1.0]}
+
+    run = simulate(osc(), [1.0, 0.0], 1.0, dt_out=0.1, method="fixed", step=0.01,
+                   controllers=[(late, 10.0)])
+    mode = run.inputs["mode"][:, 0]
+    assert np.all(np.isnan(mode[run.t < 0.5 - 1e-9])) and np.all(mode[run.t >= 0.5 - 1e-9] == 1)

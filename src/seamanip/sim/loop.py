@@ -30,6 +30,9 @@ Every scenario runs through :func:`simulate`. The guarantees live here once:
 * **blow-up detection**: at every output sample the state and outputs must be finite and
   pass the system's ``check_state``; otherwise the run stops, keeps the samples before, and
   raises :class:`SimulationDivergedError` naming the time, the state block and what to change.
+* **recording without copies**: times, states, held inputs and outputs go into buffers
+  allocated before the run for its number of output samples (no per-sample objects, no
+  growth); every :class:`Run`, a checkpoint's too, is views of them.
 * **checkpoints**: ``on_checkpoint(run_so_far)`` is called at most every
   ``checkpoint_every_s`` seconds of wall time (and once at the first output), with a
   :class:`Run` of the samples so far; a kill keeps the last checkpoint. The gap between two
@@ -146,6 +149,10 @@ class ControllerLog:
 class Run:
     """The one result type of a simulation.
 
+    ``t``, ``x``, ``inputs`` and ``outputs`` are views of the run loop's preallocated
+    buffers (a checkpoint's run is a prefix of the next one's, no copies): do not write
+    into them.
+
     Attributes
     ----------
     t : ndarray (n,)
@@ -179,6 +186,9 @@ class Run:
         Checkpoints handed to ``on_checkpoint``.
     checkpoint_wall_s : float
         Wall time spent in ``on_checkpoint`` [s].
+    derived : dict
+        What a caller derived from this run and wants to keep with it (a kind's dataset,
+        built once for the last checkpoint and the result); dropped with the run.
     """
 
     t: Array
@@ -197,6 +207,7 @@ class Run:
     cpu_s: float = 0.0
     n_checkpoints: int = 0
     checkpoint_wall_s: float = 0.0
+    derived: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def real_time_factor(self) -> float:
@@ -422,16 +433,64 @@ class _Controllers:
                 for nm, lg in self.logs.items()}
 
 
-def _stack(rows: list[dict[str, Array]]) -> dict[str, Array]:
-    if not rows:
-        return {}
-    keys = list(rows[-1])
-    return {k: np.array([r[k] if k in r else np.full_like(rows[-1][k], np.nan) for r in rows])
-            for k in keys}
+class _Columns:
+    """Named sample columns in preallocated buffers: ``name -> (capacity, *shape)``.
+
+    A name first seen at sample ``i`` gets its buffer then, its rows before ``i`` filled
+    with NaN (0 for non-float values); a full buffer grows by half (the run loop reserves
+    the number of output samples before the run, so it grows only for unforeseen ones).
+    :meth:`view` returns views of the rows in use: later samples go to rows not in them.
+    """
+
+    def __init__(self, capacity: int = 0) -> None:
+        self.cap = max(int(capacity), 1)
+        self.bufs: dict[str, NDArray[Any]] = {}
+        self.n = 0
+
+    def reserve(self, capacity: int) -> None:
+        if capacity > self.cap:
+            self._resize(int(capacity))
+
+    def _resize(self, cap: int) -> None:
+        for k, b in self.bufs.items():
+            grown = np.empty((cap, *b.shape[1:]), b.dtype)
+            grown[:self.n] = b[:self.n]
+            self.bufs[k] = grown
+        self.cap = cap
+
+    def append(self, row: Mapping[str, ArrayLike]) -> None:
+        i = self.n
+        if i == self.cap:
+            self._resize(max(64, self.cap + self.cap // 2))
+        for k, v in row.items():
+            b = self.bufs.get(k)
+            if b is None:
+                a = np.asarray(v)
+                b = np.empty((self.cap, *a.shape), a.dtype)
+                if i:
+                    b[:i] = np.nan if b.dtype.kind in "fc" else 0
+                self.bufs[k] = b
+            elif np.shape(v) != b.shape[1:]:
+                raise ValueError(f"simulate: signal {k!r} changed shape from {b.shape[1:]} to "
+                                 f"{np.shape(v)} at sample {i}; allowed: a fixed shape")
+            b[i] = v
+        for k, b in self.bufs.items():
+            if k not in row:  # a signal that stopped being reported: NaN from here
+                b[i] = np.nan if b.dtype.kind in "fc" else 0
+        self.n = i + 1
+
+    def view(self) -> dict[str, NDArray[Any]]:
+        return {k: b[:self.n] for k, b in self.bufs.items()}
 
 
 class _Recorder:
-    """Output samples, finite checks, checkpoints and stop polling."""
+    """Output samples, finite checks, checkpoints and stop polling.
+
+    Times, states, held inputs and outputs go into preallocated column buffers (sized by
+    :meth:`reserve` from the number of output samples), so that recording a sample
+    allocates nothing and a :class:`Run` of the samples so far (every checkpoint's) is
+    made of views, not copies.
+    """
 
     def __init__(self, system: Any, record_outputs: bool, check_finite: bool,
                  on_checkpoint: Callable[[Run], None] | None, checkpoint_every_s: float,
@@ -445,11 +504,9 @@ class _Recorder:
         self.stop_fn = should_stop
         self.poll_every = float(poll_every_s)
         self.hint = field_hint
-        self.ts: list[float] = []
-        self._X: Array | None = None  # state samples, grown by doubling (rows [:n] in use)
-        self.n = 0
-        self.us: list[dict[str, Array]] = []
-        self.ys: list[dict[str, Array]] = []
+        self.cols = _Columns()  # "t" and "x"
+        self.us = _Columns()
+        self.ys = _Columns()
         self.last_cp: float | None = None
         self.cp_wall = 0.0
         self.cp_last_cost = 0.0
@@ -459,6 +516,15 @@ class _Recorder:
         self.stopped = False
         self.check = getattr(system, "check_state", None)
 
+    @property
+    def n(self) -> int:
+        return self.cols.n
+
+    def reserve(self, n_samples: int) -> None:
+        """Size the buffers for ``n_samples`` output samples (before the first)."""
+        for c in (self.cols, self.us, self.ys):
+            c.reserve(n_samples)
+
     def sample(self, t: float, x: Array, held: Mapping[str, Array],
                ctl: _Controllers, make_run: Callable[[bool], Run]) -> None:
         y = None
@@ -466,15 +532,8 @@ class _Recorder:
             y = {k: np.asarray(v, float) for k, v in self.system.outputs(t, x, held).items()}
         if self.check_finite:
             self._check(t, x, y, make_run)
-        self.ts.append(t)
-        if self._X is None or self.n == self._X.shape[0]:
-            grown = np.empty((max(64, 2 * self.n), x.size))
-            if self._X is not None:
-                grown[:self.n] = self._X[:self.n]
-            self._X = grown
-        self._X[self.n] = x
-        self.n += 1
-        self.us.append({k: v.copy() for k, v in held.items()})
+        self.cols.append({"t": t, "x": x})
+        self.us.append(held)
         if y is not None:
             self.ys.append(y)
         if self.on_checkpoint is not None:
@@ -491,11 +550,15 @@ class _Recorder:
                 self.cp_cpu += _time.process_time() - c0
                 self.n_cp += 1
 
+    def times(self) -> Array:
+        """The sample times so far (a view)."""
+        b = self.cols.bufs.get("t")
+        return b[:self.n] if b is not None else np.empty(0)
+
     def states(self) -> Array:
         """The state samples so far (a view: later samples go to rows not yet in it)."""
-        if self._X is None:
-            return np.empty((0, 0))
-        return self._X[:self.n]
+        b = self.cols.bufs.get("x")
+        return b[:self.n] if b is not None else np.empty((0, 0))
 
     def _check(self, t: float, x: Array, y: dict | None, make_run: Callable[[bool], Run]
                ) -> None:
@@ -640,7 +703,7 @@ def simulate(
     wall0, cpu0 = _time.perf_counter(), _time.process_time()
 
     def make_run(complete: bool) -> Run:
-        return Run(np.array(rec.ts), rec.states(), _stack(rec.us), _stack(rec.ys),
+        return Run(rec.times(), rec.states(), rec.us.view(), rec.ys.view(),
                    ctl.finish_logs(), dict(ctl.sat_s), complete, counters["n_rhs"],
                    counters["n_steps"], counters["n_events"], dict(info), system,
                    _time.perf_counter() - wall0 - rec.cp_wall,
@@ -685,6 +748,7 @@ def _fixed(system: Any, x: Array, t0: float, t_end: float, H: float, dt_out: flo
     if n_steps < per_out:
         raise ValueError(f"simulate: t_end - t0 = {t_end - t0!r} s holds no output step of "
                          f"{dt_out!r} s")
+    rec.reserve(n_steps // per_out + 1)
     report = per_out * max(1, (n_steps // per_out) // 50)
     span = getattr(system, "advance_span", None)
     if span is not None:  # compiled stretches: up to ~1 s simulated per call
@@ -789,6 +853,7 @@ def _adaptive(system: Any, x: Array, t0: float, t_end: float, dt_out: float,
         return system.rhs(t, y, held)
 
     T, TICK, OUT = event_times(t0, t_end, ctl.rates, dt_out)
+    rec.reserve(int(np.count_nonzero(OUT)))
     span = t_end - t0
     next_report = [t0 + span / 50]
 
