@@ -112,3 +112,75 @@ def test_netcdf_full_disk_is_one_oserror(tmp_path, monkeypatch):
         write_netcdf(ds(), tmp_path / "r.nc")
     assert e.value.errno == errno.ENOSPC
     assert list(tmp_path.iterdir()) == []
+
+
+def _long_ds(n=4000):
+    t = np.arange(n) * 0.1
+    return time_series_dataset(
+        t, {"x": (np.sin(t), "m", "position"),
+            "tau": (np.c_[np.cos(t), t ** 0.5], "N m", "joint torque", ("time", "joint"))},
+        coords={"joint": (np.array(["j1", "j2"]), "1", "joint name")},
+        attrs={"flag": True, "numbers": [1, 2]})
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077])
+def test_large_datasets_are_written_chunk_by_chunk_with_the_same_variables(
+        tmp_path, monkeypatch, umask):
+    """Above the threshold HDF5 writes the file itself (no file image in memory): the
+    variables read back are those of the in-memory path, the mode honours the umask, the
+    file is renamed into place and a failure leaves nothing behind."""
+    import os
+    import stat
+
+    import seamanip.sim.results as res
+
+    d = _long_ds()
+    small = write_netcdf(d, tmp_path / "small.nc")
+    called = []
+    real = res.netcdf_bytes
+    monkeypatch.setattr(res, "netcdf_bytes", lambda *a, **k: called.append(1) or real(*a, **k))
+    old = os.umask(umask)
+    try:
+        big = write_netcdf(d, tmp_path / "big.nc", stream_above_bytes=1000)
+    finally:
+        os.umask(old)
+    assert called == []  # not through the in-memory image
+    assert stat.S_IMODE(big.stat().st_mode) == 0o666 & ~umask
+    a, b = read_netcdf(small), read_netcdf(big)
+    for name in a.variables:
+        assert a[name].values.tobytes() == b[name].values.tobytes(), name
+        assert a[name].attrs == b[name].attrs
+    assert a.attrs["flag"] == b.attrs["flag"] == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["big.nc", "small.nc"]
+
+    class Unserialisable:
+        def __str__(self):
+            raise RuntimeError("cannot serialise")
+
+    bad = _long_ds()
+    bad.attrs["x"] = Unserialisable()
+    before = big.read_bytes()
+    with pytest.raises(RuntimeError, match="cannot serialise"):
+        write_netcdf(bad, big, stream_above_bytes=1000)
+    assert big.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["big.nc", "small.nc"]
+
+
+def test_large_dataset_free_space_checked_before_hdf5_writes(tmp_path, monkeypatch):
+    """The streamed path refuses (ENOSPC) before HDF5 touches the disk when the file system
+    lacks the variables' uncompressed size."""
+    import errno
+    import os
+    from collections import namedtuple
+
+    from seamanip.sim.results import dataset_nbytes, netcdf_need_bytes
+
+    d = _long_ds()
+    need = netcdf_need_bytes(d)
+    assert need > dataset_nbytes(d)
+    st = namedtuple("st", "f_bavail f_frsize")(need // 4096 - 1, 4096)
+    monkeypatch.setattr(os, "statvfs", lambda p: st)
+    with pytest.raises(OSError) as e:
+        write_netcdf(d, tmp_path / "r.nc", stream_above_bytes=1000)
+    assert e.value.errno == errno.ENOSPC
+    assert list(tmp_path.iterdir()) == []

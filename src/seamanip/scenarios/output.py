@@ -8,14 +8,18 @@ Everything the scenario layer writes goes through this module, so that the guara
   target (created with mode ``0o666`` minus the umask, like any file a program creates;
   ``tempfile.mkstemp`` would make it ``0600``), flushes it to disk and renames it. On any
   failure the temporary file is removed: nothing half-written stays.
-* **netCDF without HDF5 touching the disk.** :func:`write_netcdf` (the same function as
-  :func:`seamanip.sim.results.write_netcdf`) serialises the dataset to netCDF-4 in memory
-  (h5netcdf into a buffer) and writes the bytes with plain ``os.write``. Why: when HDF5
-  itself writes into a full file system, the failed writes
+* **netCDF without HDF5 meeting a full disk.** :func:`write_netcdf` (the same function as
+  :func:`seamanip.sim.results.write_netcdf`) serialises a small dataset to netCDF-4 in
+  memory (h5netcdf into a buffer) and writes the bytes with plain ``os.write``. Why: when
+  HDF5 itself writes into a full file system, the failed writes
   surface in h5py's object deallocators, the library's metadata cache is left
   inconsistent, and closing the file crashes the process (a segfault, exit 139: h5py
   issue #914, "bug in external lib"). Writing the bytes ourselves turns a full disk into
   one ``OSError`` (``ENOSPC``), checked first against the free space of the file system.
+  A large dataset (above :data:`seamanip.sim.results.STREAM_ABOVE_BYTES`: a long run's,
+  a sweep's combined time series) is written chunk by chunk by HDF5 itself
+  (:func:`write_netcdf_streamed`), so that its file is never held in memory, after the
+  free-space check for all of its variables uncompressed.
 * **One-line errors for the user's side of the machine.** :func:`output_error` turns an
   ``OSError`` met while writing (no space, read-only file system, permission denied, a
   path under a regular file, an immutable directory, ...) into a
@@ -50,10 +54,9 @@ import json
 import math
 import os
 import re
-import secrets
 import shutil
 import stat
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -64,10 +67,9 @@ from seamanip.sim.results import (
     SPACE_MARGIN_BYTES,
     check_free_space,
     netcdf_bytes,
-    netcdf_encoding,
-    netcdf_safe,
     write_bytes_atomic,
     write_netcdf,
+    write_netcdf_streamed,
 )
 
 __all__ = [
@@ -82,6 +84,7 @@ __all__ = [
     "real_out",
     "write_bytes_atomic",
     "write_netcdf",
+    "write_netcdf_streamed",
     "write_text_atomic",
 ]
 
@@ -160,68 +163,6 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
         ``path``.
     """
     return write_bytes_atomic(path, text.encode("utf-8"))
-
-
-def write_netcdf_streamed(ds: xr.Dataset, path: str | Path, *, need_bytes: int,
-                          compress: bool = True,
-                          fill: Callable[[Path], None] | None = None) -> Path:
-    """Write a dask-backed ``ds`` to netCDF-4 chunk by chunk, atomically.
-
-    For datasets larger than memory should hold (a sweep's combined time series): dask
-    computes and writes one chunk at a time (synchronous scheduler), so the resident
-    memory is that of a chunk, not of the dataset. Unlike :func:`write_netcdf`, HDF5
-    writes the (temporary) file itself; the full-disk crash that :func:`write_netcdf`
-    avoids is guarded against by checking first that the file system has ``need_bytes``
-    free (callers pass an upper estimate of the file's size). The temporary file next to
-    ``path`` is flushed to disk and renamed; on any failure it is removed.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        The dataset (numpy- or dask-backed).
-    path : str or Path
-        Target file; its directory must exist.
-    need_bytes : int
-        Free space required before writing [bytes].
-    compress : bool
-        zlib level 4 with shuffle on numeric variables of more than 16 values; variables
-        along ``case`` are chunked one case per HDF5 chunk.
-    fill : callable, optional
-        ``fill(temporary_path)`` called after xarray wrote the file and before it is
-        renamed: fills in the values (e.g. with h5netcdf, row by row).
-
-    Returns
-    -------
-    Path
-        ``path``.
-    """
-    import dask
-
-    path = Path(path)
-    check_free_space(path.parent, need_bytes)
-    ds = netcdf_safe(ds)
-    encoding = netcdf_encoding(ds, compress)
-    for name, enc in encoding.items():
-        v = ds[name]
-        if v.ndim > 1 and v.dims[0] == "case":
-            enc["chunksizes"] = (1, *v.shape[1:])
-    tmp = path.parent / f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.tmp"
-    try:
-        with dask.config.set(scheduler="synchronous"):
-            ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
-        if fill is not None:
-            fill(tmp)
-        fd = os.open(tmp, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    return path
 
 
 def write_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:

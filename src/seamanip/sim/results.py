@@ -5,14 +5,20 @@ Kinds build their ``RunResult.dataset`` with :func:`time_series_dataset` (or
 ``long_name`` attributes (CF conventions, UDUNITS unit strings). The scenario layer writes
 it with :func:`write_netcdf` and optionally :func:`write_csv`.
 
-Files: :func:`write_netcdf` builds the netCDF-4 file in memory (h5netcdf into a buffer)
-and :func:`write_bytes_atomic` writes the bytes into a temporary file next to the target
+Files: :func:`write_netcdf` builds a small netCDF-4 file (variables of at most
+:data:`STREAM_ABOVE_BYTES`) in memory (h5netcdf into a buffer) and
+:func:`write_bytes_atomic` writes the bytes into a temporary file next to the target
 (mode ``0o666`` minus the umask, like any file the user's programs create), flushes it and
 renames it: a reader or a crash never sees a half-written file, and HDF5 never writes to
 the disk itself (into a full file system its failed writes crash the process, h5py issue
-#914). The standard library has the pieces (``os.open``, ``os.replace``) but no atomic
-write that keeps the umask; :mod:`seamanip.scenarios.output` builds its output safety on
-these functions.
+#914). A larger dataset (a long run's: 68 MB of variables for 3 hours of paper 000's case 2
+at 0.1 s) would need its whole file in memory, twice (the buffer and its bytes): it is
+written by :func:`write_netcdf_streamed` instead, HDF5 compressing and writing it chunk by
+chunk into the temporary file, after a check that the file system has room for all of
+its variables uncompressed (:func:`netcdf_need_bytes`; the crash needs HDF5 to meet a full
+disk, which the check rules out unless another program fills it meanwhile). The standard
+library has the pieces (``os.open``, ``os.replace``) but no atomic write that keeps the
+umask; :mod:`seamanip.scenarios.output` builds its output safety on these functions.
 
 Determinism: the data written depends only on the dataset; the global attributes the
 layer adds (date) are the only run-to-run difference, so ``xarray.open_dataset`` of two
@@ -26,7 +32,7 @@ import contextlib
 import errno
 import os
 import secrets
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -37,7 +43,10 @@ __all__ = [
     "SPACE_MARGIN_BYTES",
     "cf_problems",
     "check_free_space",
+    "STREAM_ABOVE_BYTES",
+    "dataset_nbytes",
     "netcdf_bytes",
+    "netcdf_need_bytes",
     "read_netcdf",
     "time_series_dataset",
     "variable",
@@ -45,6 +54,7 @@ __all__ = [
     "write_csv",
     "write_files_atomic",
     "write_netcdf",
+    "write_netcdf_streamed",
 ]
 
 #: Global attributes that differ from run to run (ignored when comparing results).
@@ -52,6 +62,10 @@ VOLATILE_ATTRS = ("date_created", "history")
 
 #: Free space kept in reserve beyond the bytes of a file about to be written [bytes].
 SPACE_MARGIN_BYTES = 64 * 1024
+
+#: :func:`write_netcdf` writes a dataset whose variables hold more than this chunk by chunk
+#: (:func:`write_netcdf_streamed`) rather than building the file in memory [bytes].
+STREAM_ABOVE_BYTES = 8 * 1024**2
 
 
 def variable(
@@ -330,28 +344,80 @@ def netcdf_bytes(ds: xr.Dataset, compress: bool = True) -> memoryview:
     """
     ds = netcdf_safe(ds)
     encoding = netcdf_encoding(ds, compress)
-    # xarray takes a write lock named after the target; with a dask.distributed client in
-    # this process (a sweep's) that is a distributed.Lock, which cannot be named after an
-    # in-memory buffer: serialise under the local scheduler (a plain threading lock).
-    try:
-        import dask
-
-        local = dask.config.set(scheduler="synchronous")
-    except ImportError:  # pragma: no cover  (dask comes with distributed)
-        local = contextlib.nullcontext()
-    with local:
+    with _local_scheduler():
         data = ds.to_netcdf(engine="h5netcdf", encoding=encoding)
     return memoryview(data)
 
 
-def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True) -> Path:
-    """Write ``ds`` to netCDF-4 (h5netcdf) atomically, HDF5 never writing to the disk.
+def _local_scheduler() -> Any:
+    """Dask's synchronous scheduler for a write (a no-op context without dask).
 
-    The dataset is serialised in memory (:func:`netcdf_bytes`) and the bytes written by
-    :func:`write_bytes_atomic`: a temporary file next to ``path`` (mode ``0o666`` minus
-    the umask), flushed and renamed, so a reader (or a crash) never sees a half-written
-    file, and a full disk is one ``OSError`` (``ENOSPC``), not HDF5's crash in its
-    deallocators (h5py issue #914).
+    xarray takes a write lock named after the target; with a dask.distributed client in
+    this process (a sweep's) that is a distributed.Lock, which cannot be named after an
+    in-memory buffer; and a dask-backed dataset is then computed one chunk at a time in
+    this thread.
+    """
+    try:
+        import dask
+    except ImportError:  # pragma: no cover  (dask comes with distributed)
+        return contextlib.nullcontext()
+    return dask.config.set(scheduler="synchronous")
+
+
+def dataset_nbytes(ds: xr.Dataset) -> int:
+    """Bytes the variables and coordinates of ``ds`` hold (text counted at 8 per label).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The dataset (numpy- or dask-backed; nothing is computed).
+
+    Returns
+    -------
+    int
+    """
+    total = 0
+    for v in ds.variables.values():
+        total += int(v.size) * max(int(v.dtype.itemsize), 8 if v.dtype.kind == "O" else 1)
+    return total
+
+
+def netcdf_need_bytes(ds: xr.Dataset) -> int:
+    """An upper estimate of the size of ``ds``'s netCDF-4 file [bytes].
+
+    The variables uncompressed (zlib with shuffle only shrinks time series; its worst case
+    adds a few bytes per chunk), plus 8 KiB of HDF5 metadata per variable and the global
+    and variable attributes' text twice over.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The dataset.
+
+    Returns
+    -------
+    int
+    """
+    attrs = sum(len(str(k)) + len(str(a)) for k, a in ds.attrs.items())
+    for v in ds.variables.values():
+        attrs += sum(len(str(k)) + len(str(a)) for k, a in v.attrs.items())
+    nbytes = dataset_nbytes(ds)
+    return nbytes + nbytes // 64 + 8192 * len(ds.variables) + 2 * attrs + 65536
+
+
+def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True, *,
+                 stream_above_bytes: int = STREAM_ABOVE_BYTES) -> Path:
+    """Write ``ds`` to netCDF-4 (h5netcdf) atomically; small files without HDF5's disk I/O.
+
+    A dataset of at most ``stream_above_bytes`` is serialised in memory
+    (:func:`netcdf_bytes`) and the bytes written by :func:`write_bytes_atomic`: a temporary
+    file next to ``path`` (mode ``0o666`` minus the umask), flushed and renamed, so a
+    reader (or a crash) never sees a half-written file, and a full disk is one ``OSError``
+    (``ENOSPC``), not HDF5's crash in its deallocators (h5py issue #914). A larger one is
+    written chunk by chunk (:func:`write_netcdf_streamed`, the same temporary file and
+    rename), after checking that the file system has room for it
+    (:func:`netcdf_need_bytes`), so that its file is never held in memory. The variables
+    read back are the same either way.
 
     Parameters
     ----------
@@ -361,6 +427,8 @@ def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True) -> Pat
         Target file (its directory is created if missing).
     compress : bool
         zlib level 4 with shuffle on numeric variables (lossless, deterministic).
+    stream_above_bytes : int
+        Datasets holding more bytes (:func:`dataset_nbytes`) are written chunk by chunk.
 
     Returns
     -------
@@ -369,7 +437,75 @@ def write_netcdf(ds: xr.Dataset, path: str | Path, compress: bool = True) -> Pat
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    if dataset_nbytes(ds) > stream_above_bytes:
+        return write_netcdf_streamed(ds, path, need_bytes=netcdf_need_bytes(ds),
+                                     compress=compress)
     return write_bytes_atomic(path, netcdf_bytes(ds, compress))
+
+
+def write_netcdf_streamed(ds: xr.Dataset, path: str | Path, *, need_bytes: int | None = None,
+                          compress: bool = True,
+                          fill: Callable[[Path], None] | None = None) -> Path:
+    """Write ``ds`` (numpy- or dask-backed) to netCDF-4 chunk by chunk, atomically.
+
+    For datasets larger than memory should hold twice (a long run's time series, a sweep's
+    combined ones): HDF5 compresses and writes one chunk at a time, and dask (synchronous
+    scheduler) computes one chunk at a time, so the memory used is that of the dataset (of
+    a chunk if dask-backed), never of the file. Unlike the in-memory path of
+    :func:`write_netcdf`, HDF5 writes the (temporary) file itself; the full-disk crash that
+    path avoids is guarded against by checking first that the file system has
+    ``need_bytes`` free. The temporary file next to ``path`` (mode ``0o666`` minus the
+    umask, as HDF5 creates it) is flushed to disk and renamed; on any failure it is
+    removed.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The dataset (numpy- or dask-backed).
+    path : str or Path
+        Target file; its directory must exist.
+    need_bytes : int, optional
+        Free space required before writing [bytes]: an upper estimate of the file's size
+        (default :func:`netcdf_need_bytes`, which a dask-backed dataset's caller may
+        improve on).
+    compress : bool
+        zlib level 4 with shuffle on numeric variables of more than 16 values; variables
+        along ``case`` are chunked one case per HDF5 chunk.
+    fill : callable, optional
+        ``fill(temporary_path)`` called after xarray wrote the file and before it is
+        renamed: fills in the values (e.g. with h5netcdf, row by row).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    path = Path(path)
+    check_free_space(path.parent, netcdf_need_bytes(ds) if need_bytes is None
+                     else int(need_bytes))
+    ds = netcdf_safe(ds)
+    encoding = netcdf_encoding(ds, compress)
+    for name, enc in encoding.items():
+        v = ds[name]
+        if v.ndim > 1 and v.dims[0] == "case":
+            enc["chunksizes"] = (1, *v.shape[1:])
+    tmp = path.parent / f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.tmp"
+    try:
+        with _local_scheduler():
+            ds.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
+        if fill is not None:
+            fill(tmp)
+        fd = os.open(tmp, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    return path
 
 
 def read_netcdf(path: str | Path) -> xr.Dataset:
