@@ -77,3 +77,55 @@ def test_run_case1_short():
     assert s["TE_vertical_offset_range_m"] < 1e-6
     assert s["max_abs_q1_tracking_error_rad"] < 2e-3
     assert res.complete
+
+
+def test_outputs_block_by_block_equal_one_call_and_own_their_data():
+    """A long record's outputs are derived block by block (bounded temporaries): bit for
+    bit those of one call over the record, and the dataset holds no view of the states."""
+    from seamanip.scenarios.load import load_scenario
+    from seamanip.sim.loop import simulate
+    from seamanip.systems import rov_system as rs
+
+    cfg = load_scenario(ROOT / "scenarios" / "rov_camera_pan_tether.toml").config
+    system, commands, x0 = kind.build(cfg)
+    plant = kind._plant(cfg, system, commands, x0)
+    run = simulate(plant, x0, 2.0, dt_out=0.1, method="fixed", step=0.01,
+                   record_outputs=False)
+    res = rs.SimulationResult(run.t, run.x, system.layout)
+    whole = rs.paper000_outputs(system, res, commands)
+    for block in (1, 4, 7, 64):
+        got = kind._outputs_blocked(system, res, commands, block=block)
+        assert set(got) == set(whole)
+        for k, v in whole.items():
+            assert got[k].dtype == v.dtype and got[k].tobytes() == v.tobytes(), (block, k)
+            assert not np.shares_memory(got[k], run.x), k
+    grow = kind._GrowingOutputs(system, commands, capacity=5, block=3)
+    for n in (1, 4, 9, 9, 21):  # a checkpoint's record is a prefix of the next one's
+        got = grow.upto(rs.SimulationResult(run.t[:n], run.x[:n], system.layout))
+        for k, v in whole.items():
+            assert got[k].shape == v[:n].shape and got[k].tobytes() == v[:n].tobytes(), (n, k)
+    ds = kind._dataset(system, res, kind._outputs_blocked(system, res, commands, block=4),
+                       cfg)
+    ref = kind._dataset(system, res, whole, cfg)
+    assert ds.identical(ref)
+    for name, v in ds.variables.items():
+        assert not np.shares_memory(v.values, run.x), name
+
+
+def test_long_lines_are_drawn_through_their_envelope():
+    """A line of more than PLOT_MAX_POINTS samples keeps, per run of samples, its first,
+    last, lowest and highest: the band drawn is that of every sample."""
+    rng = np.random.default_rng(1)
+    n = 108_001
+    y = np.sin(np.arange(n) * 0.05) + 0.1 * rng.normal(size=n)
+    assert kind._drawn(kind.PLOT_MAX_POINTS, y[:kind.PLOT_MAX_POINTS]) == slice(None)
+    i = kind._drawn(n, y)
+    assert i.size <= kind.PLOT_MAX_POINTS and np.all(np.diff(i) > 0)
+    assert i[0] == 0 and i[-1] == n - 1
+    assert y[i].min() == y.min() and y[i].max() == y.max()
+    # every run of samples between kept ones lies within its neighbours' band
+    m = -(-n // (kind.PLOT_MAX_POINTS // 6))
+    for a in range(0, n, m * 97):
+        seg = y[a:a + m]
+        kept = y[i[(i >= a) & (i < a + m)]]
+        assert kept.min() == seg.min() and kept.max() == seg.max()

@@ -242,8 +242,81 @@ def build(cfg: Config):
     return system, commands, x0
 
 
+#: Samples per block when deriving the outputs of a long record (:func:`_outputs_blocked`).
+BLOCK_SAMPLES = 4096
+
+
 def _dataset(system, res, out, cfg: Config):
     return _dataset_from(system, res, out, cfg.description, lambda t: _ref(cfg, t))
+
+
+def _outputs_blocked(system, res, commands, block: int = BLOCK_SAMPLES) -> dict:
+    """:func:`~seamanip.systems.rov_system.paper000_outputs` of a record, block by block.
+
+    The same values as one call over the whole record (every output of a sample depends on
+    that sample only, and the vectorised operations act row by row), written into arrays
+    allocated once: the temporaries of the frames, the kinematics and the Jacobians are
+    those of ``block`` samples, not of a 3-hour record, and no output is a view of the
+    record's states (which may then be freed while the dataset lives on).
+
+    Parameters
+    ----------
+    system : ROVSystem
+    res : SimulationResult
+    commands : Commands
+    block : int
+        Samples per call.
+
+    Returns
+    -------
+    dict of name -> ndarray (n, ...)
+    """
+    return _GrowingOutputs(system, commands, res.t.size, block).upto(res)
+
+
+class _GrowingOutputs:
+    """The outputs of a growing record, each sample derived once (for its checkpoints).
+
+    A checkpoint's record is a prefix of the next one's (the run loop's views): the rows
+    derived for a checkpoint are kept in arrays of the run's final length (allocated once,
+    their memory used as they fill) and the next checkpoint derives only its new samples,
+    so that the checkpoints of a long run cost its length once, not once each, and a
+    checkpoint's dataset is views of these arrays, not a copy.
+    """
+
+    def __init__(self, system, commands, capacity: int, block: int = BLOCK_SAMPLES) -> None:
+        self.system, self.commands = system, commands
+        self.cap, self.block = max(int(capacity), 1), int(block)
+        self.bufs: dict = {}
+        self.n = 0
+
+    def upto(self, res) -> dict:
+        """Outputs of ``res`` (a record whose first rows are those already derived)."""
+        from seamanip.systems import rov_system as rs
+
+        n = res.t.size
+        if n < self.n:  # not a continuation: derive afresh
+            self.bufs, self.n = {}, 0
+        if n > self.cap:
+            self.cap = max(n, self.cap + self.cap // 2)
+            for k, v in self.bufs.items():
+                grown = np.empty((self.cap, *v.shape[1:]), v.dtype)
+                grown[:self.n] = v[:self.n]
+                self.bufs[k] = grown
+        for a in range(self.n, n, self.block):
+            b = min(n, a + self.block)
+            part = rs.SimulationResult(res.t[a:b], res.x[a:b], res.layout)
+            for k, v in rs.paper000_outputs(self.system, part, self.commands).items():
+                v = np.asarray(v)
+                if k not in self.bufs:
+                    self.bufs[k] = np.empty((self.cap, *v.shape[1:]), v.dtype)
+                self.bufs[k][a:b] = v
+        if not self.bufs:  # an empty record: the output names and shapes, no rows
+            part = rs.SimulationResult(res.t[:0], res.x[:0], res.layout)
+            return {k: np.array(v) for k, v in
+                    rs.paper000_outputs(self.system, part, self.commands).items()}
+        self.n = n
+        return {k: v[:n] for k, v in self.bufs.items()}
 
 
 def _dataset_from(system, res, out, description: str, q_ref) -> object:
@@ -285,8 +358,15 @@ def _dataset_from(system, res, out, description: str, q_ref) -> object:
     add("Omega_TE", out["Omega_TE"], "rad s-1", "TE angular velocity in TE axes")
     add("q_RMP", out["q_RMP"], "rad", "RMP joint angles", ("time", "joint"))
     add("qd_RMP", out["qd_RMP"], "rad s-1", "RMP joint rates", ("time", "joint"))
-    t = res.t
-    qref = np.array([q_ref(tt) for tt in t])
+    t = np.array(res.t)  # its own copy: the dataset keeps no view of the record
+    qref = None
+    for a in range(0, t.size, BLOCK_SAMPLES):
+        rows = np.array([q_ref(tt) for tt in t[a:a + BLOCK_SAMPLES]])
+        if qref is None:
+            qref = np.empty((t.size, *rows.shape[1:]), rows.dtype)
+        qref[a:a + rows.shape[0]] = rows
+    if qref is None:
+        qref = np.array([q_ref(tt) for tt in t])
     add("q_cmd", qref, "rad", "commanded joint angles", ("time", "joint"))
     for nm, long in (("T_J", "joint motor torques T_J"), ("T_F", "joint friction T_F"),
                      ("T_C", "centripetal and Coriolis T_C"), ("T_G", "gravity T_G"),
@@ -307,8 +387,9 @@ def _dataset_from(system, res, out, description: str, q_ref) -> object:
                                 "tether tension at the running end")
     L = system.layout
     if system.winch is not None:
-        series["L_T"] = (res.x[:, L.winch][:, 1], "m", "free tether length L_T (winch)")
-        series["winch_speed"] = (res.x[:, L.winch][:, 0], "rad s-1", "winch drum speed")
+        w = np.array(res.x[:, L.winch])  # copies, not views of the record's states
+        series["L_T"] = (w[:, 1].copy(), "m", "free tether length L_T (winch)")
+        series["winch_speed"] = (w[:, 0].copy(), "rad s-1", "winch drum speed")
     series["stuck"] = (out["stuck"].astype(np.int8), "1", "joint sticking (1) or slipping (0)",
                        ("time", "joint"))
     coords = {"axis": (list(xyz), "1", "coordinate"), "angle": (list(ang), "1", "Euler angle"),
@@ -398,9 +479,17 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                                    int(run.info.get("tether_substeps", 0)), run.complete,
                                    run.n_events, run)
 
+    n_out = int(np.floor(T / cfg.outputs.dt_s + 1e-9)) + 1
+    outputs = _GrowingOutputs(system, commands, n_out)
+
     def to_dataset(run):
-        r = result(run)
-        return _dataset(system, r, rs.paper000_outputs(system, r, commands), cfg)
+        # built once per run: the run loop's last checkpoint and the result share it
+        ds = run.derived.get("dataset")
+        if ds is None:
+            r = result(run)
+            ds = _dataset(system, r, outputs.upto(r), cfg)
+            run.derived["dataset"] = ds
+        return ds
 
     if s.method == "adaptive":
         run = run_loop(plant, x0, T, ctx, to_dataset, dt_out=cfg.outputs.dt_s,
@@ -411,8 +500,7 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                        step_value=s.step_s, dt_out=cfg.outputs.dt_s, method="fixed",
                        step=s.step_s, record_outputs=False)
     res = result(run)
-    out = rs.paper000_outputs(system, res, commands)
-    ds = _dataset(system, res, out, cfg)
+    ds = to_dataset(run)
     summary = {
         "simulated_time_s": float(res.t[-1]),
         "wall_time_s": run.wall_s,
@@ -422,6 +510,9 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
     summary.update(case_summary(ds))
     summary["input_saturation_s"] = {k: float(v) for k, v in run.saturation_s.items()}
     complete = res.complete
+    # the record's states are not in the dataset (it holds copies of what it needs): free
+    # them before the figures (3 hours of case 2: 123 MB)
+    del run, res
     # an interrupted run's figures are drawn by the scenario layer after it saved the data
     return RunResult(ds, summary, plot(ds) if complete else {}, complete=complete)
 
@@ -440,6 +531,61 @@ def _flat_ylim(ax, y: np.ndarray, pad: float = 1e-3) -> None:
         ax.set_ylim(mid - pad, mid + pad)
 
 
+#: A line of more samples is drawn from its envelope (:func:`_drawn`): at the figures'
+#: resolution (about 1000 pixels per panel) the same curve, without holding and rendering
+#: every sample of a long record (3 hours at 0.1 s: 108 001 per line, ~30 lines).
+PLOT_MAX_POINTS = 8000
+
+
+def _drawn(n: int, *ys, max_points: int = PLOT_MAX_POINTS):
+    """Indices of the samples a line over ``n`` samples is drawn through.
+
+    All of them for up to ``max_points``; else the record is cut into ``max_points // 6``
+    runs of consecutive samples and each run keeps its first and last sample and the
+    lowest and highest of each of ``ys`` (NaN counts as lowest), in time order: the
+    min/max envelope, which draws the same band as every sample at the figure's
+    resolution.
+
+    Parameters
+    ----------
+    n : int
+        Samples of the line.
+    *ys : array_like (n,)
+        The values drawn (a line's y; x and y of a parametric curve).
+    max_points : int
+        Largest line drawn sample by sample.
+
+    Returns
+    -------
+    slice or ndarray of int
+    """
+    if n <= max_points:
+        return slice(None)
+    bins = max(1, max_points // 6)
+    m = -(-n // bins)  # samples per run (the last one padded with its last sample)
+    start = np.arange(bins) * m
+    start = start[start < n]
+    keep = [start, np.minimum(start + m, n) - 1]
+    for y in ys:
+        y = np.asarray(y, float)
+        rows = np.pad(y, (0, start.size * m - n), mode="edge").reshape(start.size, m)
+        for arg in (np.argmin, np.argmax):
+            keep.append(np.minimum(start + arg(rows, axis=1), n - 1))
+    return np.unique(np.concatenate(keep))
+
+
+def _line(ax, x, y, *args, **kw):
+    """``ax.plot(x, y, ...)`` through the samples :func:`_drawn` keeps (of y)."""
+    i = _drawn(len(y), y)
+    return ax.plot(np.asarray(x)[i], np.asarray(y)[i], *args, **kw)
+
+
+def _curve(ax, x, y, *args, **kw):
+    """``ax.plot(x, y, ...)`` of a parametric curve through the extremes of x and of y."""
+    i = _drawn(len(y), x, y)
+    return ax.plot(np.asarray(x)[i], np.asarray(y)[i], *args, **kw)
+
+
 def plot(dataset) -> dict:
     """Figures equivalent to paper 000's Fig. 4 (case 1) or Fig. 6 (case 2), and checks.
 
@@ -449,7 +595,8 @@ def plot(dataset) -> dict:
     draws ``fig6`` (the paper's Fig. 6: the same four panels under tether disturbance),
     ``tether`` (tension, free length) and ``fig4c``. Angles are unwrapped (the course
     runs past +-180 deg continuously); positions are in the paper's RCS (X north, Y up,
-    Z east), as changes from the start.
+    Z east), as changes from the start. Lines of more than :data:`PLOT_MAX_POINTS` samples
+    are drawn through their min/max envelope (:func:`_drawn`).
 
     Parameters
     ----------
@@ -472,31 +619,29 @@ def plot(dataset) -> dict:
     H = np.rad2deg(np.unwrap(dataset["H_TE"].values, axis=0))
     P = dataset["P_TE"].values
     figs = {}
-    fig4, (a, b) = plt.subplots(2, 1, sharex=True, figsize=(8, 6), constrained_layout=True)
-    for i in range(3):
-        a.plot(t, H[:, i], label=lab_a[i] + r"$_{TE}$")
-        b.plot(t, P[:, i] - P[0, i], label=lab_p[i])
-    a.set_ylabel("TE Euler angles [deg]")
-    a.set_title("a: camera (TE) Euler angles, paper 000 angles (course unwrapped)")
-    a.legend(loc="upper right", fontsize=8)
-    b.set_ylabel("TE position change [m]")
-    b.set_xlabel("time [s]")
-    b.set_title("b: camera (TE) position from t = 0, paper RCS (x north, y up, z east)")
-    b.legend(loc="upper left", fontsize=8)
-    fig4.suptitle("paper 000 case 2, Fig. 4-style: camera attitude and position"
-                  if tether else "paper 000 case 1 (Fig. 4): camera panning, no disturbances")
-    if not tether:
+    if not tether:  # case 2 draws the same panels in fig6
+        fig4, (a, b) = plt.subplots(2, 1, sharex=True, figsize=(8, 6),
+                                    constrained_layout=True)
+        for i in range(3):
+            _line(a, t, H[:, i], label=lab_a[i] + r"$_{TE}$")
+            _line(b, t, P[:, i] - P[0, i], label=lab_p[i])
+        a.set_ylabel("TE Euler angles [deg]")
+        a.set_title("a: camera (TE) Euler angles, paper 000 angles (course unwrapped)")
+        a.legend(loc="upper right", fontsize=8)
+        b.set_ylabel("TE position change [m]")
+        b.set_xlabel("time [s]")
+        b.set_title("b: camera (TE) position from t = 0, paper RCS (x north, y up, z east)")
+        b.legend(loc="upper left", fontsize=8)
+        fig4.suptitle("paper 000 case 1 (Fig. 4): camera panning, no disturbances")
         figs["fig4"] = fig4
-    else:
-        plt.close(fig4)
     fig6, ax = plt.subplots(2, 2, sharex=True, figsize=(11, 6.5), constrained_layout=True)
     Hp = np.rad2deg(np.unwrap(dataset["H_PMP"].values, axis=0))
     Pp = dataset["P_PMP"].values
     for i in range(3):
-        ax[0, 0].plot(t, Hp[:, i], label=lab_a[i])
-        ax[0, 1].plot(t, H[:, i], label=lab_a[i])
-        ax[1, 0].plot(t, Pp[:, i] - Pp[0, i], label=lab_p[i])
-        ax[1, 1].plot(t, P[:, i] - P[0, i], label=lab_p[i])
+        _line(ax[0, 0], t, Hp[:, i], label=lab_a[i])
+        _line(ax[0, 1], t, H[:, i], label=lab_a[i])
+        _line(ax[1, 0], t, Pp[:, i] - Pp[0, i], label=lab_p[i])
+        _line(ax[1, 1], t, P[:, i] - P[0, i], label=lab_p[i])
     ax[0, 0].set_title("hull (PMP) Euler angles")
     ax[0, 1].set_title("camera (TE) Euler angles")
     ax[1, 0].set_title("hull (PMP) position change, RCS (y up)")
@@ -512,17 +657,17 @@ def plot(dataset) -> dict:
         fig6.suptitle("paper 000 case 2 (Fig. 6): hull and camera under tether disturbance")
         figs["fig6"] = fig6
         figt, axt = plt.subplots(2, 1, sharex=True, figsize=(8, 5.5), constrained_layout=True)
-        axt[0].plot(t, dataset["tether_tension"].values)
+        _line(axt[0], t, dataset["tether_tension"].values)
         axt[0].set_ylabel("tension [N]")
         axt[0].set_title("tether tension at the vehicle (running end)")
         if "L_T" in dataset:
-            axt[1].plot(t, dataset["L_T"].values)
+            _line(axt[1], t, dataset["L_T"].values)
             axt[1].set_ylabel("free length L_T [m]")
             axt[1].set_title("free tether length (winch keeping it)")
             _flat_ylim(axt[1], dataset["L_T"].values, 0.01)
         else:
             d = Pp[:, 1] - Pp[0, 1]
-            axt[1].plot(t, -d)
+            _line(axt[1], t, -d)
             axt[1].set_ylabel("depth change [m] (+ deeper)")
             axt[1].set_title("hull depth change (the tether's weight pulls it down)")
         axt[1].set_xlabel("time [s]")
@@ -542,19 +687,19 @@ def plot(dataset) -> dict:
     fig4c, axc = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
     lab_b = ("x (forward)", "y (up)", "z (starboard)")
     for i, c in ((0, "C0"), (2, "C2")):  # y (up) is constant: stated in the title
-        axc[0].plot(t, rel[:, i], color=c, label=lab_b[i] + " simulated")
-        axc[0].plot(t, law[:, i], "--", color="k", lw=0.8)
-    axc[0].plot(t, printed[:, 0], ":", color="C3", label="x, printed law (horizontal rho)")
-    axc[0].plot(t, printed[:, 2], ":", color="C4", label="z, printed law (horizontal rho)")
+        _line(axc[0], t, rel[:, i], color=c, label=lab_b[i] + " simulated")
+        _line(axc[0], t, law[:, i], "--", color="k", lw=0.8)
+    _line(axc[0], t, printed[:, 0], ":", color="C3", label="x, printed law (horizontal rho)")
+    _line(axc[0], t, printed[:, 2], ":", color="C4", label="z, printed law (horizontal rho)")
     axc[0].set_xlabel("time [s]")
     axc[0].set_ylabel("TE position in the BCS [m]")
     y = rel[:, 1]
     axc[0].set_title(f"camera relative to the hull, BCS (dashed: circle law)\n"
                      f"y (up) = {np.mean(y):.4g} m, range {np.ptp(y):.2g} m (not drawn)")
     axc[0].legend(fontsize=7, loc="best")
-    axc[1].plot(rel[:, 0], rel[:, 2], label="simulated")
-    axc[1].plot(law[:, 0], law[:, 2], "--k", lw=0.8, label="circle about joint 1")
-    axc[1].plot(printed[:, 0], printed[:, 2], ":", color="C3", label="printed law")
+    _curve(axc[1], rel[:, 0], rel[:, 2], label="simulated")
+    _curve(axc[1], law[:, 0], law[:, 2], "--k", lw=0.8, label="circle about joint 1")
+    _curve(axc[1], printed[:, 0], printed[:, 2], ":", color="C3", label="printed law")
     axc[1].plot([geo.chain.joints[0].a], [0.0], "k+", ms=10, label="joint 1 axis")
     axc[1].set_aspect("equal", adjustable="datalim")
     axc[1].set_xlabel("x_BCS (forward) [m]")
