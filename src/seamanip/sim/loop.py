@@ -366,7 +366,8 @@ class _Controllers:
         self.bank = SensorBank(tuple(sensors), seed=seed)
         self.sensor_keys = {s.key for s in self.bank.sensors}
         self.writer: dict[str, str] = {}
-        self.logs = {n: {"t": [], "m": {}, "c": {}, "clip": {}} for n in self.names}
+        self.logs = {n: {"t": _Series(), "m": _Series(), "c": _Series(), "clip": _Series()}
+                     for n in self.names}
         self.active: dict[str, bool] = {}
         self.sat_s: dict[str, float] = {}
         for c in self.ctrls:
@@ -393,9 +394,9 @@ class _Controllers:
                     m[k] = v
             cmds = c.step(t, m)
             lg = self.logs[nm]
-            lg["t"].append(t)
+            lg["t"].append("t", t, float)
             for k, v in m.items():
-                lg["m"].setdefault(k, []).append(np.array(v, float))
+                lg["m"].append(k, v, float)
             for k, v in (cmds or {}).items():
                 w = self.writer.setdefault(k, nm)
                 if w != nm:
@@ -418,8 +419,8 @@ class _Controllers:
                     a, clipped = self.specs[k].clip(a)
                     self.active[k] = bool(np.any(clipped))
                 self.held[k] = a
-                lg["c"].setdefault(k, []).append(a.copy())
-                lg["clip"].setdefault(k, []).append(bool(np.any(clipped)))
+                lg["c"].append(k, a)
+                lg["clip"].append(k, bool(np.any(clipped)), bool)
 
     def account(self, dt: float) -> None:
         for k, on in self.active.items():
@@ -427,10 +428,62 @@ class _Controllers:
                 self.sat_s[k] = self.sat_s.get(k, 0.0) + dt
 
     def finish_logs(self) -> dict[str, ControllerLog]:
-        return {nm: ControllerLog(np.array(lg["t"]), {k: np.array(v) for k, v in lg["m"].items()},
-                                  {k: np.array(v) for k, v in lg["c"].items()},
-                                  {k: np.array(v, bool) for k, v in lg["clip"].items()})
+        """The logs so far: views of their buffers, no copies."""
+        return {nm: ControllerLog(lg["t"].view().get("t", np.empty(0)), lg["m"].view(),
+                                  lg["c"].view(), lg["clip"].view())
                 for nm, lg in self.logs.items()}
+
+    def reserve(self, ticks: Sequence[int]) -> None:
+        """Size each controller's log for its number of ticks (before the run)."""
+        for nm, n in zip(self.names, ticks, strict=True):
+            for series in self.logs[nm].values():
+                series.reserve(n)
+
+
+class _Series:
+    """Values appended per name into preallocated buffers, each name with its own count.
+
+    For controller logs: a name may be missing at some ticks (a command written only now
+    and then), so its values are those of the ticks it had, as a list would hold them.
+    Buffers are allocated for the reserved number of ticks and grow by half if full;
+    :meth:`view` returns views of the values so far.
+    """
+
+    def __init__(self) -> None:
+        self.cap = 64
+        self.bufs: dict[str, NDArray[Any]] = {}
+        self.ns: dict[str, int] = {}
+
+    def reserve(self, capacity: int) -> None:
+        self.cap = max(self.cap, int(capacity))
+        for k, b in self.bufs.items():
+            if b.shape[0] < self.cap:
+                self._grow(k, self.cap)
+
+    def _grow(self, k: str, cap: int) -> None:
+        b = self.bufs[k]
+        grown = np.empty((cap, *b.shape[1:]), b.dtype)
+        grown[:self.ns[k]] = b[:self.ns[k]]
+        self.bufs[k] = grown
+
+    def append(self, k: str, v: ArrayLike, dtype: Any = None) -> None:
+        a = np.asarray(v, dtype)
+        b = self.bufs.get(k)
+        if b is None:
+            b = self.bufs[k] = np.empty((self.cap, *a.shape), a.dtype)
+            self.ns[k] = 0
+        elif a.shape != b.shape[1:]:
+            raise ValueError(f"simulate: logged {k!r} changed shape from {b.shape[1:]} to "
+                             f"{a.shape}; allowed: a fixed shape")
+        i = self.ns[k]
+        if i == b.shape[0]:
+            self._grow(k, b.shape[0] + b.shape[0] // 2)
+            b = self.bufs[k]
+        b[i] = a
+        self.ns[k] = i + 1
+
+    def view(self) -> dict[str, NDArray[Any]]:
+        return {k: b[:self.ns[k]] for k, b in self.bufs.items()}
 
 
 class _Columns:
@@ -749,6 +802,7 @@ def _fixed(system: Any, x: Array, t0: float, t_end: float, H: float, dt_out: flo
         raise ValueError(f"simulate: t_end - t0 = {t_end - t0!r} s holds no output step of "
                          f"{dt_out!r} s")
     rec.reserve(n_steps // per_out + 1)
+    ctl.reserve([n_steps // e + 1 for e in every])
     report = per_out * max(1, (n_steps // per_out) // 50)
     span = getattr(system, "advance_span", None)
     if span is not None:  # compiled stretches: up to ~1 s simulated per call
@@ -854,6 +908,7 @@ def _adaptive(system: Any, x: Array, t0: float, t_end: float, dt_out: float,
 
     T, TICK, OUT = event_times(t0, t_end, ctl.rates, dt_out)
     rec.reserve(int(np.count_nonzero(OUT)))
+    ctl.reserve([int(n) for n in np.count_nonzero(TICK, axis=0)])
     span = t_end - t0
     next_report = [t0 + span / 50]
 
