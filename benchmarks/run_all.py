@@ -15,7 +15,8 @@ against the target of the "fast enough for Monte Carlo" issue:
 * the ship -> umbilical -> ROV chain (``scenarios/ship_rov_deployed.toml``,
   shortened to ``--chain-duration``) as ``seamanip run`` runs it;
 * with ``--sweep``: a sweep on 2 workers vs 1 (``bench_sweep.py``);
-* with ``--memory``: a 3-hour run of case 2 with output every 0.1 s, peak resident memory.
+* with ``--memory``: a 3-hour run of case 2 with output every 0.1 s, peak resident memory
+  (``bench_memory.py``: ``seamanip run`` in a child process).
 
 CPU time (``time.process_time``) is the measure: on a shared machine the wall time of a
 single-threaded run depends on the other load, its CPU time much less. The machine's load
@@ -29,7 +30,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
-import resource
 import statistics
 import sys
 import time
@@ -168,16 +168,15 @@ def sweep() -> None:
 
 
 def memory() -> None:
-    """A 3-hour simulated run of case 2 with output every 0.1 s: peak resident memory."""
-    from seamanip.scenarios.run import execute
+    """``bench_memory.py``: a 3-hour run of case 2 (output every 0.1 s), peak resident memory.
 
-    sc = scenario(ROOT / "scenarios" / "rov_camera_pan_tether.toml", 3 * 3600.0)
-    c = time.process_time()
-    execute(sc, figures=False)
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    print(f"  3-hour case 2: {time.process_time() - c:.0f} s CPU, peak RSS {peak:.0f} MB")
-    row("3-hour case 2, output every 0.1 s: 500 MB / peak resident memory", f"{peak:.0f} MB",
-        "500 MB", 500.0 / peak, 1.0)
+    Run by ``seamanip run`` in a child process, so that the peak is that run's own.
+    """
+    import bench_memory
+
+    r = bench_memory.main([])
+    row("3-hour case 2, output every 0.1 s: 500 MB / peak resident memory",
+        f"{r['peak_rss_mb']:.0f} MB", "500 MB", r["limit_over_peak"], 1.0)
 
 
 def main() -> None:
