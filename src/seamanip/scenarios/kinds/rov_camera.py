@@ -479,7 +479,9 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
                                    int(run.info.get("tether_substeps", 0)), run.complete,
                                    run.n_events, run)
 
-    n_out = int(np.floor(T / cfg.outputs.dt_s + 1e-9)) + 1
+    # the run's output samples (and the end itself if the duration is not a multiple of
+    # the output step, adaptive mode): the outputs' arrays never grow
+    n_out = int(np.floor(T / cfg.outputs.dt_s + 1e-9)) + 2
     outputs = _GrowingOutputs(system, commands, n_out)
 
     def to_dataset(run):
