@@ -4,7 +4,8 @@ Without it each xdist worker and each ``seamanip run`` subprocess the suite star
 compile the same kernels while numba's on-disk cache is still empty (the coupled ROV
 kernels take 1-3 minutes of one core). Here the controller process runs
 ``tests/warm_kernels.py`` in two subprocesses, one per core, and waits for them; later
-processes load the cache. Skipped when the kernels' cache entries exist already. A failed
+processes load the cache. Skipped when the kernels' cache entries exist already and when
+the tests run in one process (``-n 0``: it compiles only the kernels its tests use). A failed
 warm-up is reported and the tests run anyway (they then show the same failure).
 """
 
@@ -36,7 +37,10 @@ def _all_cached() -> bool:
 
 def pytest_sessionstart(session: pytest.Session) -> None:
     """Warm numba's cache in the controller process (not in xdist workers)."""
-    if hasattr(session.config, "workerinput") or _all_cached():
+    if hasattr(session.config, "workerinput"):
+        return
+    # one process (-n 0) compiles only what its tests need, and nothing twice
+    if not session.config.getoption("numprocesses", None) or _all_cached():
         return
     tr = session.config.pluginmanager.get_plugin("terminalreporter")
     say = tr.write_line if tr is not None else print

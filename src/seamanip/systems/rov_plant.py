@@ -42,6 +42,7 @@ from numpy.typing import ArrayLike, NDArray
 from seamanip import frames as fr
 from seamanip.kinematics.chain import tool_pose
 from seamanip.sim import multirate as mr
+from seamanip.sim.sanity import SanityChecked
 from seamanip.sim.stability import StepBound, rk4_step_bound
 from seamanip.sim.system import Block, Input, StateLayout
 from seamanip.systems import rov_system as rs
@@ -140,7 +141,7 @@ def _named_layout(system: rs.ROVSystem) -> StateLayout:
     return StateLayout([Block(n, s.stop - s.start, u, d) for n, s, u, d in spec])
 
 
-class RovPlant(StepBound):
+class RovPlant(SanityChecked, StepBound):
     """The assembled ROV as a :class:`~seamanip.sim.system.System` (module docstring).
 
     Parameters

@@ -30,6 +30,7 @@ from scipy.interpolate import CubicSpline
 from seamanip import frames as fr
 from seamanip.dynamics.crba import mass_matrix
 from seamanip.dynamics.rnea import base_motion_from_world, rnea
+from seamanip.sim.sanity import SanityChecked
 from seamanip.sim.stability import StepBound, rk4_step_bound
 from seamanip.sim.system import Block, Input, StateLayout
 from seamanip.systems import rov_system as rs
@@ -85,7 +86,7 @@ class ShipMotionSpline:
                 np.asarray(bm.accel))
 
 
-class ShipChainPlant(StepBound):
+class ShipChainPlant(SanityChecked, StepBound):
     """A driven chain on a moving ship as a :class:`~seamanip.sim.system.System`.
 
     Parameters

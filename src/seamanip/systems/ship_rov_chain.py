@@ -62,6 +62,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seamanip.sim import multirate as mr
+from seamanip.sim.sanity import SanityChecked
 from seamanip.sim.stability import StepBound
 from seamanip.sim.system import Block, Input, StateLayout
 from seamanip.systems import rov_system as rs
@@ -315,7 +316,7 @@ def ship_tip_record(db, sea, tip, duration: float, *, lead_in: float = 100.0,
     return top, field, ds
 
 
-class ShipRovChain(StepBound):
+class ShipRovChain(SanityChecked, StepBound):
     """Paper 000's tethered ROV hanging from a moving crane tip (module docstring).
 
     Parameters

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from seamanip import frames as fr
+from seamanip.sim.sanity import SanityChecked
 from seamanip.sim.stability import StepBound, rk4_step_bound
 from seamanip.sim.system import Block, Input, StateLayout
 from seamanip.vehicles import rov as rv
@@ -28,7 +29,7 @@ Array = NDArray[np.float64]
 __all__ = ["VehiclePlant"]
 
 
-class VehiclePlant(StepBound):
+class VehiclePlant(SanityChecked, StepBound):
     """The vehicle as a :class:`~seamanip.sim.system.System`.
 
     Parameters
