@@ -350,6 +350,11 @@ CORPUS = {
         _SCEN("assembly_bluerov2_arm").replace("step_s = 0.0025", "step_s = 0.05"),
         ["simulation.step_s", "stable RK4 step (the thrusters mode", "got 0.05",
          "allowed: <= 0.003893 s"]),
+    "ship_rov_step_above_stable_step": (
+        _SCEN("ship_rov_deployed").replace("step_s = 0.01", "step_s = 0.05")
+        .replace("rate_hz = 50.0", "rate_hz = 10.0"),
+        ["simulation.step_s", "stable RK4 step (the winch mode", "got 0.05",
+         "allowed: <= 0.01247 s"]),
     "inertia_100_1_1_assembly_link": (
         _SCEN("assembly_bluerov2_arm").replace("inertia_kg_m2 = [2e-4, 9.5e-3, 9.5e-3]",
                                                "inertia_kg_m2 = [100.0, 1.0, 1.0]"),

@@ -323,9 +323,12 @@ class Config(ScenarioModel):
                                  f"{SHIP_DATABASE_RHO:g} kg m-3",
                                  f"{SHIP_DATABASE_RHO:g} (or ship.held = true, or hs_m = 0)",
                                  "environment.rho_kg_m3", self.environment.rho_kg_m3)
-        rates = [("autopilot.rate_hz", self.autopilot.rate_hz),
-                 ("camera.rate_hz", self.camera.rate_hz),
-                 ("winch.active.rate_hz", self.winch.active.rate_hz)]
+        # the rates of the controllers in the loop (an unused controller's rate is free)
+        winch_loop = self.winch.mode == "active" or self.phase.type == "lowering"
+        rates = [(n, r) for n, r, used in (
+            ("autopilot.rate_hz", self.autopilot.rate_hz, self.autopilot.enabled),
+            ("camera.rate_hz", self.camera.rate_hz, self.camera.enabled),
+            ("winch.active.rate_hz", self.winch.active.rate_hz, winch_loop)) if used]
         for name, r in rates:
             k = 1.0 / (r * s.step_s)
             if abs(k - round(k)) > 1e-9 * k or round(k) < 1:
@@ -354,6 +357,117 @@ class Config(ScenarioModel):
 
 
 # --------------------------------------------------------------------------- build
+def _vehicle_part(cfg: Config, p0: np.ndarray) -> dict:
+    """The ROV, its umbilical from the tip at ``p0`` and their initial state (no ship).
+
+    :func:`build` calls it with the tip's position at the start of the ship's record;
+    :func:`check_inputs` with the tip at rest (no Cummins run).
+
+    Parameters
+    ----------
+    cfg : Config
+    p0 : ndarray (3,)
+        The umbilical's top (the crane tip), NED [m].
+
+    Returns
+    -------
+    dict
+        ``system`` (ROVSystem), ``x_rov`` (its initial state), ``q_ref``, and the build's
+        quantities derived from ``cfg`` (``lowering, station, start, L_final, L0, rho, veh,
+        tm, mode, winch_input, camera, rpy0, yaw, R0``).
+    """
+    from seamanip import frames as fr
+    from seamanip.actuators.winch import Winch, WinchCommand
+    from seamanip.ship.crane import CraneTip
+    from seamanip.systems import rov_system as rs
+    from seamanip.systems.rmp import paper000_rmp
+    from seamanip.tether import lumped_mass as tl
+    from seamanip.vehicles import rov as rv
+
+    tip0 = np.asarray(CraneTip(tuple(cfg.crane.tip_m)).position, float)
+    lowering = cfg.phase.type == "lowering"
+    off = np.asarray(cfg.vehicle.lowering_offset_from_tip_m if lowering
+                     else cfg.vehicle.offset_from_tip_m, float)
+    station = tip0 + off  # relative to the tip at rest; the vehicle starts there
+    start = station
+    L_final = cfg.tether.length_m
+    L0 = cfg.phase.initial_length_m if lowering else L_final
+    rho = cfg.environment.rho_kg_m3
+    rmp = paper000_rmp()
+    veh = rs.paper000_vehicle_with_rmp(rmp, rho=rho)
+    hull = rv.RovModel(veh, rv.Environment(rho=rho))
+    tm = tl.TetherModel(n_segments=int(cfg.tether.segments), length=L0, rho_water=rho)
+    mode = cfg.winch.mode
+    winch_input = mode == "active" or lowering
+    wcmd = WinchCommand("speed", 0.0) if winch_input else None
+    camera = cfg.camera.enabled
+    ctrl = None if camera else rs.JointController()
+    system = rs.ROVSystem(hull, rmp, ctrl, tm, p0, L0, (), winch=Winch(), winch_command=wcmd)
+    rpy0 = np.deg2rad(np.asarray(cfg.initial.rpy_deg, float))
+    yaw = float(rpy0[2])
+    R0 = fr.rpy_to_matrix(rpy0)
+    try:
+        x_rov = rs.initial_state(system, start, rpy0)
+    except RuntimeError as e:
+        raise ScenarioInputError(f"no static shape of the umbilical between the tip and the "
+                                 f"vehicle ({e}); change the length or the vehicle offset",
+                                 "tether.length_m", value=L0) from None
+    zero = np.zeros(3)
+    q_ref = None if camera else (lambda t: (zero, zero, zero))
+    return {"lowering": lowering, "station": station, "start": start, "L_final": L_final,
+            "L0": L0, "rho": rho, "veh": veh, "tm": tm, "mode": mode,
+            "winch_input": winch_input, "camera": camera, "system": system, "rpy0": rpy0,
+            "yaw": yaw, "R0": R0, "x_rov": x_rov, "q_ref": q_ref}
+
+
+#: check_inputs' step bounds by the configuration they depend on
+_STEP_BOUNDS: dict[str, tuple[float, str]] = {}
+
+
+def check_inputs(cfg: Config, scenario_path: object = None) -> None:
+    """A macro step above the chain's stable step (``seamanip check`` runs this).
+
+    The bound is the vehicle part's ``max_stable_step()`` (RK4's real-axis bound of the
+    stiffest mode of hull, platform, thrusters and winch; the umbilical sub-cycles), the
+    bound the run loop refuses the step with, the same line printed. ``check`` takes it
+    with the umbilical hanging from the tip at rest; ``run`` from the tip where the ship's
+    record starts (its bound differs by the small change of the line's static shape; the
+    run refuses on its own bound).
+
+    Parameters
+    ----------
+    cfg : Config
+        The validated scenario.
+    scenario_path : Path, optional
+        Unused (the ship database is the shipped one).
+
+    Raises
+    ------
+    ScenarioInputError
+        Naming ``simulation.step_s``, the mode and the bound.
+    """
+    from seamanip.scenarios.kinds._common import step_refusal
+    from seamanip.ship.crane import CraneTip
+    from seamanip.systems.rov_plant import RovPlant
+
+    # the sea, the ship, the limits and the run's span do not enter the bound: a sweep's
+    # cases over those share one computation
+    key = cfg.model_dump_json(exclude={"sea", "ship", "limits", "outputs", "simulation",
+                                       "description"}) + cfg.simulation.implementation
+    if key not in _STEP_BOUNDS:
+        tip0 = np.asarray(CraneTip(tuple(cfg.crane.tip_m)).position, float)
+        v = _vehicle_part(cfg, tip0)
+        plant = RovPlant(v["system"], v["q_ref"],
+                         np.asarray(cfg.control.thruster_signals, float),
+                         implementation=cfg.simulation.implementation, x_ref=v["x_rov"])
+        _STEP_BOUNDS[key] = (float(plant.max_stable_step()), plant.stability_limit())
+    bound, what = _STEP_BOUNDS[key]
+    step = cfg.simulation.step_s
+    if step > bound * (1 + 1e-12):
+        message, allowed = step_refusal(bound, what)
+        raise ScenarioInputError(message, "simulation.step_s", value=step, allowed=allowed)
+
+
 def build(cfg: Config, should_stop: Callable[[], bool] | None = None):  # noqa: ANN201
     """The chain plant, its initial state, controllers, sensors and the station/target.
 
@@ -372,7 +486,6 @@ def build(cfg: Config, should_stop: Callable[[], bool] | None = None):  # noqa: 
     """
     from seamanip import frames as fr
     from seamanip.actuators.heave_compensator import PassiveHeaveCompensator
-    from seamanip.actuators.winch import Winch, WinchCommand
     from seamanip.control import autopilots as ap
     from seamanip.control.heave_compensation import (
         ActiveHeaveCompensation,
@@ -382,11 +495,9 @@ def build(cfg: Config, should_stop: Callable[[], bool] | None = None):  # noqa: 
     from seamanip.control.stabilise import CameraStabiliser
     from seamanip.ship.crane import CraneTip
     from seamanip.systems import rov_system as rs
-    from seamanip.systems.rmp import paper000_rmp
     from seamanip.systems.ship_rov_chain import ShipRovChain, TopMotion, ship_tip_record
     from seamanip.tether import lumped_mass as tl
     from seamanip.tether.splash_zone import WaveField
-    from seamanip.vehicles import rov as rv
 
     s = cfg.simulation
     tip = CraneTip(tuple(cfg.crane.tip_m))
@@ -430,36 +541,13 @@ def build(cfg: Config, should_stop: Callable[[], bool] | None = None):  # noqa: 
             ship_ds = None  # the waves act on the line, the ship is held still
         else:
             top = top_s
-    lowering = cfg.phase.type == "lowering"
-    off = np.asarray(cfg.vehicle.lowering_offset_from_tip_m if lowering
-                     else cfg.vehicle.offset_from_tip_m, float)
     p0 = top.state(0.0)[0]
-    station = tip0 + off  # relative to the tip at rest; the vehicle starts there
-    start = station
-    L_final = cfg.tether.length_m
-    L0 = cfg.phase.initial_length_m if lowering else L_final
-    rho = cfg.environment.rho_kg_m3
-    rmp = paper000_rmp()
-    veh = rs.paper000_vehicle_with_rmp(rmp, rho=rho)
-    hull = rv.RovModel(veh, rv.Environment(rho=rho))
-    tm = tl.TetherModel(n_segments=int(cfg.tether.segments), length=L0, rho_water=rho)
-    mode = cfg.winch.mode
-    winch_input = mode == "active" or lowering
-    wcmd = WinchCommand("speed", 0.0) if winch_input else None
-    camera = cfg.camera.enabled
-    ctrl = None if camera else rs.JointController()
-    system = rs.ROVSystem(hull, rmp, ctrl, tm, p0, L0, (), winch=Winch(), winch_command=wcmd)
-    rpy0 = np.deg2rad(np.asarray(cfg.initial.rpy_deg, float))
-    yaw = float(rpy0[2])
-    R0 = fr.rpy_to_matrix(rpy0)
-    try:
-        x_rov = rs.initial_state(system, start, rpy0)
-    except RuntimeError as e:
-        raise ScenarioInputError(f"no static shape of the umbilical between the tip and the "
-                                 f"vehicle ({e}); change the length or the vehicle offset",
-                                 "tether.length_m", value=L0) from None
-    zero = np.zeros(3)
-    q_ref = None if camera else (lambda t: (zero, zero, zero))
+    v = _vehicle_part(cfg, p0)
+    lowering, station, start, L_final, L0, rho = (v["lowering"], v["station"], v["start"],
+                                                  v["L_final"], v["L0"], v["rho"])
+    veh, tm, mode, winch_input = v["veh"], v["tm"], v["mode"], v["winch_input"]
+    camera, system, rpy0, yaw, R0 = v["camera"], v["system"], v["rpy0"], v["yaw"], v["R0"]
+    x_rov, q_ref = v["x_rov"], v["q_ref"]
     phc = None
     if mode == "passive":
         import dataclasses
