@@ -662,6 +662,10 @@ def build_vehicle(cfg: Config, base_dir=None):
     return plant, x0, controllers, sensors
 
 
+#: check_inputs' step bounds by the configuration they depend on
+_STEP_BOUNDS: dict[str, tuple[float, str]] = {}
+
+
 def check_inputs(cfg: Config, scenario_path: object = None) -> None:
     """What ``run`` would refuse before its first step (``seamanip check`` runs this).
 
@@ -696,13 +700,19 @@ def check_inputs(cfg: Config, scenario_path: object = None) -> None:
     if s.method != "multirate" or any(b.type == "ship" for b in cfg.bodies):
         return
     base_dir = None if scenario_path is None else Path(str(scenario_path)).parent
-    try:
-        plant = build_vehicle(cfg, base_dir)[0]
-    except FileNotFoundError:  # a model file: reported by run with its field
-        return
-    bound = float(plant.max_stable_step())
+    # the run's span and outputs do not enter the bound: a sweep's cases over them (or
+    # repeated checks of one file) share one build
+    key = cfg.model_dump_json(exclude={"outputs"}) + str(base_dir)
+    key = key.replace(f'"duration_s":{s.duration_s!r}', "")
+    if key not in _STEP_BOUNDS:
+        try:
+            plant = build_vehicle(cfg, base_dir)[0]
+        except FileNotFoundError:  # a model file: reported by run with its field
+            return
+        _STEP_BOUNDS[key] = (float(plant.max_stable_step()), plant.stability_limit())
+    bound, what = _STEP_BOUNDS[key]
     if s.step_s > bound * (1 + 1e-12):
-        message, allowed = step_refusal(bound, plant.stability_limit())
+        message, allowed = step_refusal(bound, what)
         raise ScenarioInputError(message, "simulation.step_s", value=s.step_s,
                                  allowed=allowed)
 
