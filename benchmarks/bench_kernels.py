@@ -155,12 +155,13 @@ def main():
     g = np.array([0.0, 0.0, s.gravity])
     Z66 = np.zeros((6, 6))
     M9, h9 = np.empty((9, 9)), np.empty(9)
+    ftw = dk.work_buffer(3)
     IB = s.hull.rov.M
     add("M_fb + h_fb (CRBA + RNEA)",
         lambda: (floating_mass_matrix(chain, q, IB),
                  floating_bias(chain, q, qd, nu, Z66, gravity=g, base_rotation=R,
                                gravity_on_base=False)),
-        lambda: dk.floating_terms(pk.chain, q, qd, nu, IB, Z66, R, g, M9, h9))
+        lambda: dk.floating_terms(pk.chain, q, qd, nu, IB, Z66, R, g, M9, h9, ftw))
     qdd, nud = np.array([0.1, -0.2, 0.3]), rng.normal(size=6)
     tau3, w6 = np.empty(3), np.empty(6)
     add("RNEA (tau + base wrench)",
@@ -168,7 +169,7 @@ def main():
                      base_rotation=R),
         lambda: dk.rnea(pk.chain, q, qd, qdd, nu, nud, R, g, tau3, w6))
     # stick-slip solve (joint 3 in its stick band)
-    dk.floating_terms(pk.chain, q, qd, nu, IB, Z66, R, g, M9, h9)
+    dk.floating_terms(pk.chain, q, qd, nu, IB, Z66, R, g, M9, h9, ftw)
     M = M9.copy()
     f9 = rng.normal(size=9) * 10.0
     v9 = np.concatenate([nu, qd])
@@ -177,10 +178,11 @@ def main():
     jidx = np.arange(6, 9)
     locked = np.zeros(0, np.int64)
     a9, tf3, st3, lam0 = np.empty(9), np.empty(3), np.empty(3, bool), np.empty(0)
+    ssw = np.empty(dk.solve_work_size(9, 3, 0))
     add("stick-slip solve (9 + 1)",
         lambda: stick_slip_accelerations(M, f9, v9, jidx, fz, ()),
         lambda: dk.stick_slip_solve(M, f9, v9, jidx, fzp, locked, np.zeros(0), True, a9, tf3,
-                                    st3, lam0))
+                                    st3, lam0, ssw))
     # the coupled right-hand side (one RK4 stage, held voltage)
     dx, aux = np.empty(nm), np.empty(30)
     add("coupled rhs (evaluate)", lambda: rs.evaluate(s, t, x, cmd, voltage=V, tether_force=TF),

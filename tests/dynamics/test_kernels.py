@@ -67,6 +67,7 @@ def test_floating_terms_rnea_crba(chain):
     h = np.empty(6 + n)
     Mq = np.empty((n, n))
     tau, wr = np.empty(n), np.empty(6)
+    work = dk.work_buffer(n)
     for k in range(25):
         q = rng.uniform(-np.pi, np.pi, n)
         qd = rng.normal(size=n)
@@ -80,7 +81,7 @@ def test_floating_terms_rnea_crba(chain):
         for base in (IB, lk, np.zeros((6, 6))):
             IBm = base.spatial_inertia() if isinstance(base, Link) else base
             IBr = base.rigid_inertia() if isinstance(base, Link) else np.zeros((6, 6))
-            dk.floating_terms(cp, q, qd, nu, IBm, IBr, R, g, M, h)
+            dk.floating_terms(cp, q, qd, nu, IBm, IBr, R, g, M, h, work)
             assert _rel(M, floating_mass_matrix(chain, q, base)) < REL
             href = floating_bias(chain, q, qd, nu, base, gravity=gref, base_rotation=R)
             assert _rel(h, href) < REL
@@ -143,8 +144,9 @@ def test_stick_slip_solve_random():
         a_lock = rng.normal(size=nl) if trial % 4 == 0 else np.zeros(nl)
         ref = stick_slip_accelerations(M, f, v, jidx, fz, locked, a_lock)
         a, tf, stuck, lam = np.empty(m), np.empty(n_j), np.empty(n_j, bool), np.empty(nl)
+        work = np.empty(dk.solve_work_size(m, n_j, nl))
         assert dk.stick_slip_solve(M, f, v, jidx, dk.pack_frictions(fz), locked, a_lock,
-                                   True, a, tf, stuck, lam) == 0
+                                   True, a, tf, stuck, lam, work) == 0
         assert _rel(a, ref[0]) < REL
         assert np.array_equal(stuck, ref[2])
         if n_j:
@@ -168,7 +170,8 @@ def test_locked_solve_without_friction():
         nl = locked.size
         a, lam = np.empty(m), np.empty(nl)
         dk.stick_slip_solve(M, f, np.zeros(m), np.zeros(0, np.int64), np.zeros((0, 7)), locked,
-                            np.zeros(nl), False, a, np.empty(0), np.empty(0, bool), lam)
+                            np.zeros(nl), False, a, np.empty(0), np.empty(0, bool), lam,
+                            np.empty(dk.solve_work_size(m, 0, nl)))
         free = np.setdiff1d(np.arange(m), locked)
         a_ref = np.zeros(m)
         a_ref[free] = np.linalg.solve(M[np.ix_(free, free)], f[free])
@@ -314,3 +317,44 @@ def test_rnea_auto_dispatch_and_shapes():
         dk.rnea_batch = real
     with pytest.raises(ValueError, match="implementation"):
         rnea(chain, np.zeros(n), implementation="fast")
+
+
+def test_stick_slip_solve_falls_back_to_the_bordered_system():
+    """A matrix without a Cholesky factor (symmetric indefinite) takes the LU path."""
+    from seamanip.systems.rmp import stick_slip_accelerations
+
+    rng = np.random.default_rng(24)
+    for _ in range(50):
+        n_j, nl = 2, 1
+        m = 6 + n_j
+        M, f, v, jidx, fz, locked = _ss_case(rng, n_j, m, nl)
+        M[0, 0] = -M[0, 0]  # indefinite, still symmetric and (almost surely) regular
+        ref = stick_slip_accelerations(M, f, v, jidx, fz, locked, np.zeros(nl))
+        a, tf, stuck, lam = np.empty(m), np.empty(n_j), np.empty(n_j, bool), np.empty(nl)
+        assert dk.stick_slip_solve(M, f, v, jidx, dk.pack_frictions(fz), locked,
+                                   np.zeros(nl), True, a, tf, stuck, lam,
+                                   np.empty(dk.solve_work_size(m, n_j, nl))) == 0
+        assert _rel(a, ref[0]) < REL
+        assert np.array_equal(stuck, ref[2])
+    sing = np.zeros((m, m))
+    st = dk.stick_slip_solve(sing, f, v, jidx, dk.pack_frictions(fz), locked, np.zeros(nl),
+                             True, a, tf, stuck, lam, np.empty(dk.solve_work_size(m, n_j, nl)))
+    assert st == 1
+
+
+def test_floating_terms_leaves_no_state_in_its_work_buffer():
+    """The work buffer is scratch only: a dirty buffer gives the same result bit for bit."""
+    from seamanip.systems.rmp import paper000_rmp
+
+    chain = paper000_rmp().chain
+    cp = dk.pack_chain(chain)
+    rng = np.random.default_rng(25)
+    q, qd, nu = rng.normal(size=3), rng.normal(size=3), rng.normal(size=6)
+    R, (IB, _) = _rot(rng), _base(rng)
+    out = []
+    for work in (dk.work_buffer(3), np.full((4, dk.WORK_COLS), 1e30)):
+        M, h = np.empty((9, 9)), np.empty(9)
+        dk.floating_terms(cp, q, qd, nu, IB, IB, R, G, M, h, work)
+        out.append((M, h))
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
+    assert np.array_equal(out[0][0], out[0][0].T)  # symmetric by construction

@@ -72,6 +72,8 @@ __all__ = [
     "lu_solve",
     "kkt_solve",
     "stick_slip_solve",
+    "solve_work_size",
+    "work_buffer",
 ]
 
 # chain table columns
@@ -196,112 +198,302 @@ def joint_poses(cp: Array, q: Array, Rs: Array, ps: Array) -> None:
                 ps[i, a] = row[C_P0 + a] + qv * row[C_P1 + a]
 
 
-@nb.njit(cache=True)
-def _motion_x(R, p, X):  # noqa: ANN001, ANN202
-    """6x6 motion transform parent -> child ``[[R^T, -R^T p^], [0, R^T]]``."""
-    for a in range(3):
-        for b in range(3):
-            X[a, b] = R[b, a]
-            X[3 + a, 3 + b] = R[b, a]
-            X[3 + a, b] = 0.0
-    # -R^T skew(p): column b of skew(p) is p^ e_b
-    for a in range(3):
-        X[a, 3] = -(R[1, a] * p[2] - R[2, a] * p[1])
-        X[a, 4] = -(R[2, a] * p[0] - R[0, a] * p[2])
-        X[a, 5] = -(R[0, a] * p[1] - R[1, a] * p[0])
+# work-buffer columns of the single-sample kernels (one row per joint, one more row)
+W_E, W_P, W_IC, W_F, W_S = 0, 9, 12, 48, 54
+WORK_COLS = 120
+
+
+def work_buffer(n: int) -> Array:
+    """Work buffer of :func:`floating_terms` for a chain of ``n`` joints.
+
+    Parameters
+    ----------
+    n : int
+        Number of joints.
+
+    Returns
+    -------
+    ndarray (n + 1, WORK_COLS)
+        Per joint (columns ``W_*``): its pose in the parent (rotation row-major, origin),
+        the composite inertia (6x6 row-major), the link force of the RNEA, scratch; the
+        last row is scratch for the base.
+    """
+    return np.zeros((n + 1, WORK_COLS))
 
 
 @nb.njit(cache=True)
-def _xt_i_x(X, I, out, acc, T):  # noqa: ANN001, ANN202
-    """``out (+)= X^T I X`` (``acc``: accumulate; ``T`` 6x6 work space)."""
-    for a in range(6):
-        for b in range(6):
-            s = 0.0
-            for k in range(6):
-                s += I[a, k] * X[k, b]
-            T[a, b] = s
-    for a in range(6):
-        for b in range(6):
-            s = 0.0
-            for k in range(6):
-                s += X[k, a] * T[k, b]
-            if acc:
-                out[a, b] += s
-            else:
-                out[a, b] = s
+def _poses(cp, q, work):  # noqa: ANN001, ANN202
+    """Pose of each link in its parent into ``work[i, W_E:W_E + 12]`` (``joint_poses``)."""
+    for i in range(cp.shape[0]):
+        row = cp[i]
+        qv = q[i] + row[C_OFF]
+        if row[C_REV] > 0.5:
+            c = math.cos(qv)
+            s = math.sin(qv)
+            for k in range(9):
+                work[i, W_E + k] = row[C_C0 + k] + c * row[C_C1 + k] + s * row[C_C2 + k]
+            for a in range(3):
+                work[i, W_P + a] = row[C_P0 + a] + c * row[C_P1 + a] + s * row[C_P2 + a]
+        else:
+            for k in range(9):
+                work[i, W_E + k] = row[C_C0 + k]
+            for a in range(3):
+                work[i, W_P + a] = row[C_P0 + a] + qv * row[C_P1 + a]
 
 
 @nb.njit(cache=True)
-def _xt_f(X, f, out):  # noqa: ANN001, ANN202
-    """``out = X^T f`` (force child -> parent)."""
-    for a in range(6):
-        s = 0.0
-        for k in range(6):
-            s += X[k, a] * f[k]
-        out[a] = s
+def _congruence(work, i, d, do):  # noqa: ANN001, ANN202
+    """``d[do:do + 36] += X_i^T Ic_i X_i``: link ``i``'s composite inertia in its parent.
+
+    With ``Ic = [[A, B], [B^T, C]]``, the pose ``(E, p)`` of row ``i`` and the rotated
+    blocks ``A1 = E A E^T`` (``B1``, ``C1`` alike): ``[[A1, B1 - A1 p^], [., C1 + K + K^T -
+    p^ A1 p^]]`` with ``K = p^ B1`` (3x3 blocks, row ``i``'s scratch); symmetric by
+    construction (the upper triangles are mirrored).
+    """
+    w = work[i]
+    px, py, pz = w[W_P], w[W_P + 1], w[W_P + 2]
+    T = W_S + 27
+    for blk in range(3):
+        r0 = 0 if blk < 2 else 3
+        c0 = 0 if blk == 0 else 3
+        # T = X E^T, then X1 = E T
+        for r in range(3):
+            o = W_IC + 6 * (r0 + r) + c0
+            x0, x1, x2 = w[o], w[o + 1], w[o + 2]
+            for c in range(3):
+                w[T + 3 * r + c] = (x0 * w[W_E + 3 * c] + x1 * w[W_E + 3 * c + 1]
+                                    + x2 * w[W_E + 3 * c + 2])
+        o1 = W_S + 9 * blk
+        for r in range(3):
+            e0, e1, e2 = w[W_E + 3 * r], w[W_E + 3 * r + 1], w[W_E + 3 * r + 2]
+            for c in range(3):
+                w[o1 + 3 * r + c] = e0 * w[T + c] + e1 * w[T + 3 + c] + e2 * w[T + 6 + c]
+    A1, B1, C1 = W_S, W_S + 9, W_S + 18
+    # N = A1 p^ (into T), K = p^ B1 (into T + 9), P = p^ N (into T + 18)
+    N, K, P = T, T + 9, T + 18
+    for r in range(3):
+        a0, a1, a2 = w[A1 + 3 * r], w[A1 + 3 * r + 1], w[A1 + 3 * r + 2]
+        w[N + 3 * r] = pz * a1 - py * a2
+        w[N + 3 * r + 1] = px * a2 - pz * a0
+        w[N + 3 * r + 2] = py * a0 - px * a1
+    for c in range(3):
+        b0, b1, b2 = w[B1 + c], w[B1 + 3 + c], w[B1 + 6 + c]
+        w[K + c] = py * b2 - pz * b1
+        w[K + 3 + c] = pz * b0 - px * b2
+        w[K + 6 + c] = px * b1 - py * b0
+        n0, n1, n2 = w[N + c], w[N + 3 + c], w[N + 6 + c]
+        w[P + c] = py * n2 - pz * n1
+        w[P + 3 + c] = pz * n0 - px * n2
+        w[P + 6 + c] = px * n1 - py * n0
+    for r in range(3):
+        for c in range(r, 3):
+            s = w[A1 + 3 * r + c]
+            d[do + 6 * r + c] += s
+            if c != r:
+                d[do + 6 * c + r] += s
+            s = w[C1 + 3 * r + c] + w[K + 3 * r + c] + w[K + 3 * c + r] - w[P + 3 * r + c]
+            d[do + 6 * (3 + r) + 3 + c] += s
+            if c != r:
+                d[do + 6 * (3 + c) + 3 + r] += s
+        for c in range(3):
+            s = w[B1 + 3 * r + c] - w[N + 3 * r + c]
+            d[do + 6 * r + 3 + c] += s
+            d[do + 6 * (3 + c) + r] += s
 
 
 @nb.njit(cache=True)
-def _x_m(X, m, out):  # noqa: ANN001, ANN202
-    """``out = X m`` (motion parent -> child)."""
-    for a in range(6):
-        s = 0.0
-        for k in range(6):
-            s += X[a, k] * m[k]
-        out[a] = s
+def _crba(cp, work, M, off, IcB):  # noqa: ANN001, ANN202
+    """CRBA on the poses in ``work``: joint block into ``M[off:, off:]``.
 
-
-@nb.njit(cache=True)
-def _transforms(cp, q, Xs):  # noqa: ANN001, ANN202
+    With ``off`` 6 the base blocks too, ``M[:6, 6:]`` and ``M[6:, :6]`` (the composite
+    inertia of the whole chain in base axes is added to ``IcB``, a flat 36-vector).
+    """
     n = cp.shape[0]
-    Rs = np.empty((n, 3, 3))
-    ps = np.empty((n, 3))
-    joint_poses(cp, q, Rs, ps)
     for i in range(n):
-        _motion_x(Rs[i], ps[i], Xs[i])
-    return Rs
-
-
-@nb.njit(cache=True)
-def _inertia(cp, i, o):  # noqa: ANN001, ANN202
-    return cp[i, o:o + 36].reshape(6, 6)
-
-
-# --------------------------------------------------------------------------- CRBA
-@nb.njit(cache=True)
-def _crba(cp, Xs, M, off, IcB, FB):  # noqa: ANN001, ANN202
-    """Joint block into ``M[off:, off:]``; base blocks into ``IcB`` (6x6), ``FB`` (6, n)."""
-    n = cp.shape[0]
-    Ic = np.empty((n, 6, 6))
-    for i in range(n):
-        Ic[i] = _inertia(cp, i, C_I)
-    T = np.empty((6, 6))
+        for k in range(36):
+            work[i, W_IC + k] = cp[i, C_I + k]
     for i in range(n - 1, 0, -1):
-        _xt_i_x(Xs[i], Ic[i], Ic[i - 1], True, T)
-    F = np.empty(6)
-    G = np.empty(6)
+        _congruence(work, i, work[i - 1], W_IC)
     for i in range(n):
-        for a in range(6):
-            s = 0.0
-            for b in range(6):
-                s += Ic[i, a, b] * cp[i, C_S + b]
-            F[a] = s
-        s = 0.0
-        for a in range(6):
-            s += cp[i, C_S + a] * F[a]
-        M[off + i, off + i] = s
-        for j in range(i - 1, -1, -1):
-            _xt_f(Xs[j + 1], F, G)
-            F[:] = G
-            s = 0.0
-            for a in range(6):
-                s += cp[j, C_S + a] * F[a]
-            M[off + i, off + j] = s
-            M[off + j, off + i] = s
-        _xt_f(Xs[0], F, G)
-        for a in range(6):
-            FB[a, i] = G[a]
-    _xt_i_x(Xs[0], Ic[0], IcB, False, T)
+        w = work[i]
+        # F = Ic_i S_i
+        s0, s1, s2 = cp[i, C_S], cp[i, C_S + 1], cp[i, C_S + 2]
+        s3, s4, s5 = cp[i, C_S + 3], cp[i, C_S + 4], cp[i, C_S + 5]
+        o = W_IC
+        fx = (w[o] * s0 + w[o + 1] * s1 + w[o + 2] * s2
+              + w[o + 3] * s3 + w[o + 4] * s4 + w[o + 5] * s5)
+        o += 6
+        fy = (w[o] * s0 + w[o + 1] * s1 + w[o + 2] * s2
+              + w[o + 3] * s3 + w[o + 4] * s4 + w[o + 5] * s5)
+        o += 6
+        fz = (w[o] * s0 + w[o + 1] * s1 + w[o + 2] * s2
+              + w[o + 3] * s3 + w[o + 4] * s4 + w[o + 5] * s5)
+        o += 6
+        nx = (w[o] * s0 + w[o + 1] * s1 + w[o + 2] * s2
+              + w[o + 3] * s3 + w[o + 4] * s4 + w[o + 5] * s5)
+        o += 6
+        ny = (w[o] * s0 + w[o + 1] * s1 + w[o + 2] * s2
+              + w[o + 3] * s3 + w[o + 4] * s4 + w[o + 5] * s5)
+        o += 6
+        nz = (w[o] * s0 + w[o + 1] * s1 + w[o + 2] * s2
+              + w[o + 3] * s3 + w[o + 4] * s4 + w[o + 5] * s5)
+        M[off + i, off + i] = s0 * fx + s1 * fy + s2 * fz + s3 * nx + s4 * ny + s5 * nz
+        for j in range(i, -1, -1):
+            # to joint j's parent: f' = E f, n' = E n + p x f'
+            wj = work[j]
+            e = W_E
+            tx = wj[e] * fx + wj[e + 1] * fy + wj[e + 2] * fz
+            ty = wj[e + 3] * fx + wj[e + 4] * fy + wj[e + 5] * fz
+            tz = wj[e + 6] * fx + wj[e + 7] * fy + wj[e + 8] * fz
+            fx, fy, fz = tx, ty, tz
+            tx = wj[e] * nx + wj[e + 1] * ny + wj[e + 2] * nz
+            ty = wj[e + 3] * nx + wj[e + 4] * ny + wj[e + 5] * nz
+            tz = wj[e + 6] * nx + wj[e + 7] * ny + wj[e + 8] * nz
+            px, py, pz = wj[W_P], wj[W_P + 1], wj[W_P + 2]
+            nx = tx + (py * fz - pz * fy)
+            ny = ty + (pz * fx - px * fz)
+            nz = tz + (px * fy - py * fx)
+            if j > 0:
+                k = j - 1
+                s = (cp[k, C_S] * fx + cp[k, C_S + 1] * fy + cp[k, C_S + 2] * fz
+                     + cp[k, C_S + 3] * nx + cp[k, C_S + 4] * ny + cp[k, C_S + 5] * nz)
+                M[off + i, off + k] = s
+                M[off + k, off + i] = s
+        if off == 6:
+            M[0, 6 + i] = fx
+            M[1, 6 + i] = fy
+            M[2, 6 + i] = fz
+            M[3, 6 + i] = nx
+            M[4, 6 + i] = ny
+            M[5, 6 + i] = nz
+            M[6 + i, 0] = fx
+            M[6 + i, 1] = fy
+            M[6 + i, 2] = fz
+            M[6 + i, 3] = nx
+            M[6 + i, 4] = ny
+            M[6 + i, 5] = nz
+    if off == 6:
+        _congruence(work, 0, IcB, 0)
+
+
+@nb.njit(cache=True)
+def _rnea(cp, work, qd, qdd, use_qdd, vx, vy, vz, wx, wy, wz, ax, ay, az, bx, by, bz,
+          gx, gy, gz, tau, to):  # noqa: ANN001, ANN202
+    """RNEA on the poses in ``work``; returns the base's wrench on link 1.
+
+    Base twist ``v``, acceleration ``a`` and gravity ``g`` in base axes (scalars; ``qdd``
+    read only with ``use_qdd``), ``tau`` into ``tau[to:to + n]``; the wrench is in base
+    axes about the base origin.
+    """
+    n = cp.shape[0]
+    for i in range(n):
+        w = work[i]
+        row = cp[i]
+        e00, e01, e02 = w[W_E], w[W_E + 1], w[W_E + 2]
+        e10, e11, e12 = w[W_E + 3], w[W_E + 4], w[W_E + 5]
+        e20, e21, e22 = w[W_E + 6], w[W_E + 7], w[W_E + 8]
+        px, py, pz = w[W_P], w[W_P + 1], w[W_P + 2]
+        # to the link frame: v_lin' = E^T (v_lin + w x p), w' = E^T w (a alike), g' = E^T g
+        tx = vx + (wy * pz - wz * py)
+        ty = vy + (wz * px - wx * pz)
+        tz = vz + (wx * py - wy * px)
+        vx = e00 * tx + e10 * ty + e20 * tz
+        vy = e01 * tx + e11 * ty + e21 * tz
+        vz = e02 * tx + e12 * ty + e22 * tz
+        tx, ty, tz = wx, wy, wz
+        wx = e00 * tx + e10 * ty + e20 * tz
+        wy = e01 * tx + e11 * ty + e21 * tz
+        wz = e02 * tx + e12 * ty + e22 * tz
+        tx = ax + (by * pz - bz * py)
+        ty = ay + (bz * px - bx * pz)
+        tz = az + (bx * py - by * px)
+        ax = e00 * tx + e10 * ty + e20 * tz
+        ay = e01 * tx + e11 * ty + e21 * tz
+        az = e02 * tx + e12 * ty + e22 * tz
+        tx, ty, tz = bx, by, bz
+        bx = e00 * tx + e10 * ty + e20 * tz
+        by = e01 * tx + e11 * ty + e21 * tz
+        bz = e02 * tx + e12 * ty + e22 * tz
+        tx, ty, tz = gx, gy, gz
+        gx = e00 * tx + e10 * ty + e20 * tz
+        gy = e01 * tx + e11 * ty + e21 * tz
+        gz = e02 * tx + e12 * ty + e22 * tz
+        # v += S qd; a += v x (S qd) + S qdd
+        qdi = qd[i]
+        qddi = qdd[i] if use_qdd else 0.0
+        s0, s1, s2 = row[C_S], row[C_S + 1], row[C_S + 2]
+        s3, s4, s5 = row[C_S + 3], row[C_S + 4], row[C_S + 5]
+        vx += s0 * qdi
+        vy += s1 * qdi
+        vz += s2 * qdi
+        wx += s3 * qdi
+        wy += s4 * qdi
+        wz += s5 * qdi
+        m0, m1, m2 = s0 * qdi, s1 * qdi, s2 * qdi
+        m3, m4, m5 = s3 * qdi, s4 * qdi, s5 * qdi
+        ax += (wy * m2 - wz * m1) + (vy * m5 - vz * m4) + s0 * qddi
+        ay += (wz * m0 - wx * m2) + (vz * m3 - vx * m5) + s1 * qddi
+        az += (wx * m1 - wy * m0) + (vx * m4 - vy * m3) + s2 * qddi
+        bx += (wy * m5 - wz * m4) + s3 * qddi
+        by += (wz * m3 - wx * m5) + s4 * qddi
+        bz += (wx * m4 - wy * m3) + s5 * qddi
+        # f = I a + v x* (I v) - I_rigid [g; 0]
+        for r in range(6):
+            o = C_I + 6 * r
+            orr = C_IR + 6 * r
+            w[W_F + r] = (row[o] * ax + row[o + 1] * ay + row[o + 2] * az
+                          + row[o + 3] * bx + row[o + 4] * by + row[o + 5] * bz
+                          - (row[orr] * gx + row[orr + 1] * gy + row[orr + 2] * gz))
+        o = C_I
+        h0 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+              + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+        o += 6
+        h1 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+              + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+        o += 6
+        h2 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+              + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+        o += 6
+        h3 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+              + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+        o += 6
+        h4 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+              + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+        o += 6
+        h5 = (row[o] * vx + row[o + 1] * vy + row[o + 2] * vz
+              + row[o + 3] * wx + row[o + 4] * wy + row[o + 5] * wz)
+        w[W_F] += wy * h2 - wz * h1
+        w[W_F + 1] += wz * h0 - wx * h2
+        w[W_F + 2] += wx * h1 - wy * h0
+        w[W_F + 3] += (wy * h5 - wz * h4) + (vy * h2 - vz * h1)
+        w[W_F + 4] += (wz * h3 - wx * h5) + (vz * h0 - vx * h2)
+        w[W_F + 5] += (wx * h4 - wy * h3) + (vx * h1 - vy * h0)
+    # backward: f_i += child's force, tau_i = S^T f_i, then to the parent frame
+    fx = fy = fz = nx = ny = nz = 0.0
+    for i in range(n - 1, -1, -1):
+        w = work[i]
+        row = cp[i]
+        fx += w[W_F]
+        fy += w[W_F + 1]
+        fz += w[W_F + 2]
+        nx += w[W_F + 3]
+        ny += w[W_F + 4]
+        nz += w[W_F + 5]
+        tau[to + i] = (row[C_S] * fx + row[C_S + 1] * fy + row[C_S + 2] * fz
+                       + row[C_S + 3] * nx + row[C_S + 4] * ny + row[C_S + 5] * nz)
+        e = W_E
+        tx = w[e] * fx + w[e + 1] * fy + w[e + 2] * fz
+        ty = w[e + 3] * fx + w[e + 4] * fy + w[e + 5] * fz
+        tz = w[e + 6] * fx + w[e + 7] * fy + w[e + 8] * fz
+        fx, fy, fz = tx, ty, tz
+        tx = w[e] * nx + w[e + 1] * ny + w[e + 2] * nz
+        ty = w[e + 3] * nx + w[e + 4] * ny + w[e + 5] * nz
+        tz = w[e + 6] * nx + w[e + 7] * ny + w[e + 8] * nz
+        px, py, pz = w[W_P], w[W_P + 1], w[W_P + 2]
+        nx = tx + (py * fz - pz * fy)
+        ny = ty + (pz * fx - px * fz)
+        nz = tz + (px * fy - py * fx)
+    return fx, fy, fz, nx, ny, nz
 
 
 @nb.njit(cache=True)
@@ -322,90 +514,9 @@ def mass_matrix(cp: Array, q: Array, M: Array) -> None:
     None
     """
     n = cp.shape[0]
-    Xs = np.empty((n, 6, 6))
-    _transforms(cp, q, Xs)
-    _crba(cp, Xs, M, 0, np.empty((6, 6)), np.empty((6, n)))
-
-
-# --------------------------------------------------------------------------- RNEA
-@nb.njit(cache=True)
-def _rnea(cp, Xs, Rs, q, qd, qdd, v0, a0, g0, tau, fB):  # noqa: ANN001, ANN202
-    """Recursion with all inputs given (zeros for absent ones); ``g0`` in base axes.
-
-    ``fB``: wrench the base transmits to link 1 (base axes, about the base origin).
-    """
-    n = cp.shape[0]
-    v = np.empty(6)
-    a = np.empty(6)
-    g = np.empty(3)
-    vn = np.empty(6)
-    an = np.empty(6)
-    gn = np.empty(3)
-    v[:] = v0
-    a[:] = a0
-    g[:] = g0
-    forces = np.empty((n, 6))
-    h = np.empty(6)
-    for i in range(n):
-        X = Xs[i]
-        R = Rs[i]
-        _x_m(X, v, vn)
-        _x_m(X, a, an)
-        for b in range(3):
-            gn[b] = R[0, b] * g[0] + R[1, b] * g[1] + R[2, b] * g[2]
-        S = cp[i, C_S:C_S + 6]
-        qdi = qd[i]
-        for b in range(6):
-            vn[b] += S[b] * qdi
-            an[b] += S[b] * qdd[i]
-        # a += v x (S qd) (motion cross product)
-        m0, m1, m2 = S[0] * qdi, S[1] * qdi, S[2] * qdi
-        m3, m4, m5 = S[3] * qdi, S[4] * qdi, S[5] * qdi
-        vx, vy, vz, wx, wy, wz = vn[0], vn[1], vn[2], vn[3], vn[4], vn[5]
-        an[0] += (wy * m2 - wz * m1) + (vy * m5 - vz * m4)
-        an[1] += (wz * m0 - wx * m2) + (vz * m3 - vx * m5)
-        an[2] += (wx * m1 - wy * m0) + (vx * m4 - vy * m3)
-        an[3] += wy * m5 - wz * m4
-        an[4] += wz * m3 - wx * m5
-        an[5] += wx * m4 - wy * m3
-        I = _inertia(cp, i, C_I)
-        Ir = _inertia(cp, i, C_IR)
-        for r in range(6):
-            s = 0.0
-            sh = 0.0
-            for c in range(6):
-                s += I[r, c] * an[c]
-                sh += I[r, c] * vn[c]
-            s -= Ir[r, 0] * gn[0] + Ir[r, 1] * gn[1] + Ir[r, 2] * gn[2]
-            forces[i, r] = s
-            h[r] = sh
-        # v x* (I v)
-        forces[i, 0] += wy * h[2] - wz * h[1]
-        forces[i, 1] += wz * h[0] - wx * h[2]
-        forces[i, 2] += wx * h[1] - wy * h[0]
-        forces[i, 3] += (wy * h[5] - wz * h[4]) + (vy * h[2] - vz * h[1])
-        forces[i, 4] += (wz * h[3] - wx * h[5]) + (vz * h[0] - vx * h[2])
-        forces[i, 5] += (wx * h[4] - wy * h[3]) + (vx * h[1] - vy * h[0])
-        v[:] = vn
-        a[:] = an
-        g[:] = gn
-    fc = np.zeros(6)
-    f = np.empty(6)
-    for i in range(n - 1, -1, -1):
-        for b in range(6):
-            f[b] = forces[i, b] + fc[b]
-        s = 0.0
-        for b in range(6):
-            s += cp[i, C_S + b] * f[b]
-        tau[i] = s
-        _xt_f(Xs[i], f, fc)
-    fB[:] = fc
-
-
-@nb.njit(cache=True)
-def _g_base(R, gravity, g0):  # noqa: ANN001, ANN202
-    for b in range(3):
-        g0[b] = R[0, b] * gravity[0] + R[1, b] * gravity[1] + R[2, b] * gravity[2]
+    work = np.empty((n + 1, WORK_COLS))
+    _poses(cp, q, work)
+    _crba(cp, work, M, 0, work[n])
 
 
 @nb.njit(cache=True)
@@ -435,24 +546,27 @@ def rnea(cp: Array, q: Array, qd: Array, qdd: Array, v0: Array, a0: Array, R: Ar
     None
     """
     n = cp.shape[0]
-    Xs = np.empty((n, 6, 6))
-    Rs = _transforms(cp, q, Xs)
-    g0 = np.empty(3)
-    _g_base(R, gravity, g0)
-    fB = np.empty(6)
-    _rnea(cp, Xs, Rs, q, qd, qdd, v0, a0, g0, tau, fB)
+    work = np.empty((n, WORK_COLS))
+    _poses(cp, q, work)
+    gx = R[0, 0] * gravity[0] + R[1, 0] * gravity[1] + R[2, 0] * gravity[2]
+    gy = R[0, 1] * gravity[0] + R[1, 1] * gravity[1] + R[2, 1] * gravity[2]
+    gz = R[0, 2] * gravity[0] + R[1, 2] * gravity[1] + R[2, 2] * gravity[2]
+    fB = _rnea(cp, work, qd, qdd, True, v0[0], v0[1], v0[2], v0[3], v0[4], v0[5],
+               a0[0], a0[1], a0[2], a0[3], a0[4], a0[5], gx, gy, gz, tau, 0)
     for b in range(6):
         base_wrench[b] = -fB[b]
 
 
 @nb.njit(cache=True)
 def floating_terms(cp: Array, q: Array, qd: Array, nu: Array, IB: Array, IB_rigid: Array,
-                   R: Array, gravity: Array, M: Array, h: Array) -> None:
+                   R: Array, gravity: Array, M: Array, h: Array, work: Array) -> None:
     """Mass matrix and bias of a free-floating base with the chain, in one pass.
 
     ``M`` = :func:`seamanip.dynamics.crba.floating_mass_matrix` with ``base_body = IB``
     and ``h`` = :func:`seamanip.dynamics.forward.floating_bias`: ``h_B = f_chain +
-    nu x* IB nu - IB_rigid [g_B; 0]``, ``h_q`` the joint bias at ``nu_dot = 0``.
+    nu x* IB nu - IB_rigid [g_B; 0]``, ``h_q`` the joint bias at ``nu_dot = 0``. CRBA and
+    RNEA on 3x3 rotations, origins and 3x3 inertia blocks (:func:`_congruence`) in the
+    caller's work buffer: no allocation.
 
     Parameters
     ----------
@@ -475,44 +589,49 @@ def floating_terms(cp: Array, q: Array, qd: Array, nu: Array, IB: Array, IB_rigi
         Filled with ``M_fb``.
     h : ndarray (6 + n,)
         Filled with ``h_fb``.
+    work : ndarray (n + 1, WORK_COLS)
+        Work space (:func:`work_buffer`).
 
     Returns
     -------
     None
     """
     n = cp.shape[0]
-    Xs = np.empty((n, 6, 6))
-    Rs = _transforms(cp, q, Xs)
-    IcB = np.empty((6, 6))
-    FB = np.empty((6, n))
-    _crba(cp, Xs, M, 6, IcB, FB)
+    _poses(cp, q, work)
+    IcB = work[n]
+    for k in range(36):
+        IcB[k] = 0.0
+    _crba(cp, work, M, 6, IcB)
     for a in range(6):
         for b in range(6):
-            M[a, b] = IB[a, b] + IcB[a, b]
-        for i in range(n):
-            M[a, 6 + i] = FB[a, i]
-            M[6 + i, a] = FB[a, i]
-    g0 = np.empty(3)
-    _g_base(R, gravity, g0)
-    fB = np.empty(6)
-    zero = np.zeros(n)
-    _rnea(cp, Xs, Rs, q, qd, zero, nu, np.zeros(6), g0, h[6:], fB)
-    # nu x* (IB nu) - IB_rigid [g; 0]
-    ph = np.empty(6)
-    for r in range(6):
-        s = 0.0
-        for c in range(6):
-            s += IB[r, c] * nu[c]
-        ph[r] = s
+            M[a, b] = IB[a, b] + IcB[6 * a + b]
+    gx = R[0, 0] * gravity[0] + R[1, 0] * gravity[1] + R[2, 0] * gravity[2]
+    gy = R[0, 1] * gravity[0] + R[1, 1] * gravity[1] + R[2, 1] * gravity[2]
+    gz = R[0, 2] * gravity[0] + R[1, 2] * gravity[1] + R[2, 2] * gravity[2]
     vx, vy, vz, wx, wy, wz = nu[0], nu[1], nu[2], nu[3], nu[4], nu[5]
-    h[0] = fB[0] + (wy * ph[2] - wz * ph[1])
-    h[1] = fB[1] + (wz * ph[0] - wx * ph[2])
-    h[2] = fB[2] + (wx * ph[1] - wy * ph[0])
-    h[3] = fB[3] + ((wy * ph[5] - wz * ph[4]) + (vy * ph[2] - vz * ph[1]))
-    h[4] = fB[4] + ((wz * ph[3] - wx * ph[5]) + (vz * ph[0] - vx * ph[2]))
-    h[5] = fB[5] + ((wx * ph[4] - wy * ph[3]) + (vx * ph[1] - vy * ph[0]))
+    fB = _rnea(cp, work, qd, qd, False, vx, vy, vz, wx, wy, wz, 0.0, 0.0, 0.0, 0.0, 0.0,
+               0.0, gx, gy, gz, h, 6)
+    # nu x* (IB nu) - IB_rigid [g; 0]
+    p0 = (IB[0, 0] * vx + IB[0, 1] * vy + IB[0, 2] * vz
+          + IB[0, 3] * wx + IB[0, 4] * wy + IB[0, 5] * wz)
+    p1 = (IB[1, 0] * vx + IB[1, 1] * vy + IB[1, 2] * vz
+          + IB[1, 3] * wx + IB[1, 4] * wy + IB[1, 5] * wz)
+    p2 = (IB[2, 0] * vx + IB[2, 1] * vy + IB[2, 2] * vz
+          + IB[2, 3] * wx + IB[2, 4] * wy + IB[2, 5] * wz)
+    p3 = (IB[3, 0] * vx + IB[3, 1] * vy + IB[3, 2] * vz
+          + IB[3, 3] * wx + IB[3, 4] * wy + IB[3, 5] * wz)
+    p4 = (IB[4, 0] * vx + IB[4, 1] * vy + IB[4, 2] * vz
+          + IB[4, 3] * wx + IB[4, 4] * wy + IB[4, 5] * wz)
+    p5 = (IB[5, 0] * vx + IB[5, 1] * vy + IB[5, 2] * vz
+          + IB[5, 3] * wx + IB[5, 4] * wy + IB[5, 5] * wz)
+    h[0] = fB[0] + (wy * p2 - wz * p1)
+    h[1] = fB[1] + (wz * p0 - wx * p2)
+    h[2] = fB[2] + (wx * p1 - wy * p0)
+    h[3] = fB[3] + ((wy * p5 - wz * p4) + (vy * p2 - vz * p1))
+    h[4] = fB[4] + ((wz * p3 - wx * p5) + (vz * p0 - vx * p2))
+    h[5] = fB[5] + ((wx * p4 - wy * p3) + (vx * p1 - vy * p0))
     for r in range(6):
-        h[r] -= IB_rigid[r, 0] * g0[0] + IB_rigid[r, 1] * g0[1] + IB_rigid[r, 2] * g0[2]
+        h[r] -= IB_rigid[r, 0] * gx + IB_rigid[r, 1] * gy + IB_rigid[r, 2] * gz
 
 
 # ----------------------------------------------------------------- RNEA over many samples
@@ -914,48 +1033,12 @@ def kkt_solve(M: Array, f: Array, rows: Array, target: Array, a: Array, lam: Arr
 
 
 @nb.njit(cache=True)
-def stick_slip_solve(M: Array, f: Array, v: Array, jidx: Array, fric: Array, locked: Array,
-                     a_lock: Array, friction: bool, a: Array, tau_f: Array, stuck: Array,
-                     lam: Array) -> int:
-    """Accelerations with stick-slip joints and locked coordinates.
+def _stick_slip_bordered(M, f, v, jidx, fric, locked, a_lock, friction, a,  # noqa: ANN001, ANN202
+                         tau_f, stuck, lam):
+    """The stick-slip iteration on the bordered system ``[[M, -E], [E^T, 0]]``.
 
-    The iteration of :func:`seamanip.systems.rmp.stick_slip_accelerations`: joints
-    outside their stick band get the slip friction, joints inside it are first held
-    (``a_j = -v_j / tau_relax``), a held joint needing more than its breakaway torque is
-    released (largest excess first) with the breakaway torque, and the solve repeated.
-    With ``friction`` False: the locked solve only (``rov_system._solve``).
-
-    Parameters
-    ----------
-    M : ndarray (m, m)
-        Mass matrix.
-    f : ndarray (m,)
-        Generalised force without joint friction.
-    v : ndarray (m,)
-        Generalised velocity.
-    jidx : ndarray of int64 (n,)
-        Coordinates of the friction joints.
-    fric : ndarray (n, 7)
-        Friction table (:func:`pack_frictions`).
-    locked : ndarray of int64 (l,)
-        Locked coordinates.
-    a_lock : ndarray (l,)
-        Their prescribed accelerations.
-    friction : bool
-        Joint friction on.
-    a : ndarray (m,)
-        Filled with the accelerations.
-    tau_f : ndarray (n,)
-        Filled with the friction torques (subtracted from the drives).
-    stuck : ndarray of bool (n,)
-        Filled with the sticking flags.
-    lam : ndarray (l,)
-        Filled with the constraint forces of the locked coordinates.
-
-    Returns
-    -------
-    int
-        Status of the last :func:`lu_solve`.
+    Through :func:`kkt_solve` (, LU with partial pivoting, as the reference); arguments as
+    :func:`stick_slip_solve`, whose fallback it is.
     """
     n = jidx.size
     nl = locked.size
@@ -1025,3 +1108,237 @@ def stick_slip_solve(M: Array, f: Array, v: Array, jidx: Array, fric: Array, loc
     for k in range(n):
         stuck[k] = cand[k] and not released[k]
     return st
+
+
+def solve_work_size(m: int, n: int, nl: int) -> int:
+    """Size of the work vector of :func:`stick_slip_solve`.
+
+    Parameters
+    ----------
+    m : int
+        Coordinates.
+    n : int
+        Friction joints.
+    nl : int
+        Locked coordinates.
+
+    Returns
+    -------
+    int
+        ``m (m + c + 1) + c (2 c + 4) + 3 n`` with ``c = nl + n``.
+    """
+    c = nl + n
+    return m * (m + c + 1) + c * (2 * c + 4) + 3 * n
+
+
+@nb.njit(cache=True)
+def _cholesky(A, L, o, m, stride):  # noqa: ANN001, ANN202
+    """Lower Cholesky factor of ``A`` (m x m) into ``L[o + stride r + c]``.
+
+    Returns 1 if ``A`` is not positive definite.
+    """
+    for j in range(m):
+        s = A[j, j]
+        for k in range(j):
+            s -= L[o + stride * j + k] * L[o + stride * j + k]
+        if not s > 0.0:
+            return 1
+        d = math.sqrt(s)
+        L[o + stride * j + j] = d
+        for r in range(j + 1, m):
+            t = A[r, j]
+            for k in range(j):
+                t -= L[o + stride * r + k] * L[o + stride * j + k]
+            L[o + stride * r + j] = t / d
+    return 0
+
+
+@nb.njit(cache=True)
+def _chol_solve(L, o, m, stride, x, xo):  # noqa: ANN001, ANN202
+    """``x[xo:xo + m] <- (L L^T)^{-1} x[xo:xo + m]`` in place."""
+    for r in range(m):
+        s = x[xo + r]
+        for k in range(r):
+            s -= L[o + stride * r + k] * x[xo + k]
+        x[xo + r] = s / L[o + stride * r + r]
+    for r in range(m - 1, -1, -1):
+        s = x[xo + r]
+        for k in range(r + 1, m):
+            s -= L[o + stride * k + r] * x[xo + k]
+        x[xo + r] = s / L[o + stride * r + r]
+
+
+@nb.njit(cache=True)
+def stick_slip_solve(M: Array, f: Array, v: Array, jidx: Array, fric: Array, locked: Array,
+                     a_lock: Array, friction: bool, a: Array, tau_f: Array, stuck: Array,
+                     lam: Array, work: Array) -> int:
+    """Accelerations with stick-slip joints and locked coordinates.
+
+    The iteration of :func:`seamanip.systems.rmp.stick_slip_accelerations`: joints
+    outside their stick band get the slip friction, joints inside it are first held
+    (``a_j = -v_j / tau_relax``), a held joint needing more than its breakaway torque is
+    released (largest excess first) with the breakaway torque, and the solve repeated.
+    With ``friction`` False: the locked solve only (``rov_system._solve``).
+
+    Each solve of ``M a = f + E lambda``, ``E^T a = target`` goes through one Cholesky
+    factor ``M = L L^T`` per call (``M`` is a mass matrix: symmetric positive definite):
+    ``a = y + Z lambda`` with ``y = M^-1 f``, ``Z = M^-1 E`` (computed once for every
+    coordinate that may be constrained) and ``(E^T Z) lambda = target - E^T y``, a
+    Cholesky solve of the held set's size; without held joints or locks, ``a = y``. The
+    same solution as the bordered system of the reference (to rounding). Should a pivot
+    not be positive, the call falls back to that bordered system (:func:`kkt_solve`).
+
+    Parameters
+    ----------
+    M : ndarray (m, m)
+        Mass matrix (symmetric; only its lower triangle is read by the Cholesky path).
+    f : ndarray (m,)
+        Generalised force without joint friction.
+    v : ndarray (m,)
+        Generalised velocity.
+    jidx : ndarray of int64 (n,)
+        Coordinates of the friction joints (distinct from ``locked``).
+    fric : ndarray (n, 7)
+        Friction table (:func:`pack_frictions`).
+    locked : ndarray of int64 (l,)
+        Locked coordinates.
+    a_lock : ndarray (l,)
+        Their prescribed accelerations.
+    friction : bool
+        Joint friction on.
+    a : ndarray (m,)
+        Filled with the accelerations.
+    tau_f : ndarray (n,)
+        Filled with the friction torques (subtracted from the drives).
+    stuck : ndarray of bool (n,)
+        Filled with the sticking flags.
+    lam : ndarray (l,)
+        Filled with the constraint forces of the locked coordinates.
+    work : ndarray (>= solve_work_size(m, n, l),)
+        Work space.
+
+    Returns
+    -------
+    int
+        0, or 1 if the (fallback) solve met a zero pivot (singular matrix).
+    """
+    n = jidx.size
+    nl = locked.size
+    m = f.size
+    c = nl + n
+    # work layout: L (m m), Z (m c), y (m), S and its factor (c c each), t (c), lam (c),
+    # rows (c), col (c), flags cand / released (n), held index (n)
+    oL = 0
+    oZ = m * m
+    oy = oZ + m * c
+    oS = oy + m
+    oLS = oS + c * c
+    ot = oLS + c * c
+    olam = ot + c
+    orow = olam + c
+    ocol = orow + c
+    ocand = ocol + c
+    orel = ocand + n
+    osid = orel + n
+    if _cholesky(M, work, oL, m, m) != 0:
+        return _stick_slip_bordered(M, f, v, jidx, fric, locked, a_lock, friction, a,
+                                    tau_f, stuck, lam)
+    nz = 0  # Z columns: locked coordinates, then the candidate joints
+    for j in range(nl):
+        work[ocol + j] = nz
+        nz += 1
+    for k in range(n):
+        tau_f[k] = 0.0
+        stuck[k] = False
+        work[orel + k] = 0.0
+        cand = False
+        if friction:
+            qk = v[jidx[k]]
+            cand = abs(qk) <= fric[k, F_VTOL]
+            if not cand:
+                sg = 1.0 if qk > 0.0 else (-1.0 if qk < 0.0 else 0.0)
+                dry = fric[k, F_TC] + (fric[k, F_TS] - fric[k, F_TC]) * math.exp(
+                    -((qk / fric[k, F_VS]) ** 2))
+                tau_f[k] = dry * sg + fric[k, F_B] * qk
+        work[ocand + k] = 1.0 if cand else 0.0
+        if cand:
+            work[ocol + nl + k] = nz
+            nz += 1
+    # Z = M^-1 E for those coordinates
+    for j in range(nz):
+        o = oZ + m * j
+        for r in range(m):
+            work[o + r] = 0.0
+    for j in range(nl):
+        work[oZ + m * int(work[ocol + j]) + locked[j]] = 1.0
+    for k in range(n):
+        if work[ocand + k] > 0.5:
+            work[oZ + m * int(work[ocol + nl + k]) + jidx[k]] = 1.0
+    for j in range(nz):
+        _chol_solve(work, oL, m, m, work, oZ + m * j)
+    while True:
+        # y = M^-1 (f - friction torques)
+        for r in range(m):
+            work[oy + r] = f[r]
+        for k in range(n):
+            work[oy + jidx[k]] -= tau_f[k]
+        _chol_solve(work, oL, m, m, work, oy)
+        # the constrained set: locks, then the held joints
+        cs = 0
+        for j in range(nl):
+            work[orow + cs] = j  # index into the Z columns' list
+            work[ot + cs] = a_lock[j]
+            cs += 1
+        ns = 0
+        for k in range(n):
+            if work[ocand + k] > 0.5 and work[orel + k] < 0.5:
+                work[osid + ns] = k
+                ns += 1
+                work[orow + cs] = nl + k
+                work[ot + cs] = -v[jidx[k]] / fric[k, F_RELAX]
+                cs += 1
+        for r in range(m):
+            a[r] = work[oy + r]
+        if cs > 0:
+            # S = E^T Z (c x c), t -= E^T y, S lambda = t, a += Z lambda
+            for p in range(cs):
+                ip = int(work[orow + p])
+                rp = locked[ip] if ip < nl else jidx[ip - nl]
+                work[ot + p] -= work[oy + rp]
+                for s in range(cs):
+                    iq = int(work[orow + s])
+                    work[oS + cs * p + s] = work[oZ + m * int(work[ocol + iq]) + rp]
+            if _cholesky(work[oS:oS + cs * cs].reshape((cs, cs)), work, oLS, cs, cs) != 0:
+                return _stick_slip_bordered(M, f, v, jidx, fric, locked, a_lock, friction,
+                                            a, tau_f, stuck, lam)
+            for p in range(cs):
+                work[olam + p] = work[ot + p]
+            _chol_solve(work, oLS, cs, cs, work, olam)
+            for s in range(cs):
+                o = oZ + m * int(work[ocol + int(work[orow + s])])
+                ls = work[olam + s]
+                for r in range(m):
+                    a[r] += work[o + r] * ls
+        if ns == 0:
+            break
+        worst = -1
+        big = 0.0
+        for j in range(ns):
+            ex = abs(-work[olam + nl + j]) - fric[int(work[osid + j]), F_BREAK]
+            if worst < 0 or ex > big:
+                big = ex
+                worst = j
+        if big <= 0.0:
+            for j in range(ns):
+                tau_f[int(work[osid + j])] = -work[olam + nl + j]
+            break
+        k = int(work[osid + worst])
+        work[orel + k] = 1.0
+        need = -work[olam + nl + worst]
+        sg = 1.0 if need > 0.0 else (-1.0 if need < 0.0 else 0.0)
+        tau_f[k] = sg * fric[k, F_BREAK]
+    for j in range(nl):
+        lam[j] = work[olam + j]
+    for k in range(n):
+        stuck[k] = work[ocand + k] > 0.5 and work[orel + k] < 0.5
+    return 0

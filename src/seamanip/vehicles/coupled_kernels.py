@@ -73,11 +73,11 @@ from seamanip.actuators.kernels import (
     winch_rhs,
 )
 from seamanip.dynamics.kernels import (
+    WORK_COLS,
     floating_terms,
-    kkt_solve,
-    lu_solve,
     pack_chain,
     pack_frictions,
+    solve_work_size,
     stick_slip_solve,
 )
 from seamanip.tether import kernels as tk
@@ -94,8 +94,8 @@ from seamanip.vehicles.kernels import (
 
 Array = NDArray[np.float64]
 
-__all__ = ["CoupledPack", "pack_rov_system", "aux_offsets", "coupled_rhs", "run_multirate",
-           "pack_commands", "simulate_multirate", "warm_up"]
+__all__ = ["CoupledPack", "pack_rov_system", "coupled_work_size", "aux_offsets", "coupled_rhs",
+           "run_multirate", "pack_commands", "simulate_multirate", "warm_up"]
 
 # system vector
 S_G, S_FRIC, S_DYN, S_KP, S_KI, S_KD, S_FF, S_WINCH, S_TETHER = range(9)
@@ -126,6 +126,11 @@ class CoupledPack(NamedTuple):
         Locked hull DOFs.
     wp : ndarray (22,)
         Winch vector with its command (zeros without a winch).
+    jidx : ndarray of int64 (n,)
+        Coordinates of the joints in the ``6 + n`` system (``6 .. 5 + n``).
+    work : ndarray (coupled_work_size(n, l, k),)
+        Work space of :func:`coupled_rhs` (written by every call; holds no state between
+        calls).
     tether : ndarray
         The tether's kernel parameters (:func:`seamanip.tether.kernels.model_params`).
     """
@@ -138,13 +143,15 @@ class CoupledPack(NamedTuple):
     sp: Array
     locked: Array
     wp: Array
+    jidx: Array
+    work: Array
     tether: Array
 
     @property
     def rhs_args(self) -> tuple:
         """Leading arguments of :func:`coupled_rhs`."""
         return (self.hp, self.hc, self.tp, self.chain, self.drives, self.sp, self.locked,
-                self.wp)
+                self.wp, self.jidx, self.work)
 
     @property
     def loop_args(self) -> tuple:
@@ -224,9 +231,39 @@ def pack_rov_system(system: Any) -> CoupledPack:
     for a in (dr, sp, wp, tparams, locked):
         if a.flags.writeable:
             a.flags.writeable = False
-    out = CoupledPack(hp, hc, tp, chain, dr, sp, locked, wp, tparams)
+    jidx = np.arange(6, 6 + n, dtype=np.int64)
+    jidx.flags.writeable = False
+    work = np.zeros(coupled_work_size(n, locked.size, tp.shape[0]))
+    out = CoupledPack(hp, hc, tp, chain, dr, sp, locked, wp, jidx, work, tparams)
     object.__setattr__(system, "_nb_coupled", out)
     return out
+
+
+def coupled_work_size(n: int, n_locked: int, n_thrusters: int) -> int:
+    """Size of the work vector of :func:`coupled_rhs`.
+
+    Parameters
+    ----------
+    n : int
+        Joints.
+    n_locked : int
+        Locked hull DOFs.
+    n_thrusters : int
+        Thrusters.
+
+    Returns
+    -------
+    int
+        Floats: the 3x3 rotation, twist, point load, hull force and parts, thruster
+        quantities, the ``6 + n`` system (``M``, ``h``, ``f``, ``v``, accelerations), the
+        solver outputs, the feed-forward's hull block, and the work of
+        :func:`~seamanip.dynamics.kernels.floating_terms` and
+        :func:`~seamanip.dynamics.kernels.stick_slip_solve`.
+    """
+    m = 6 + n
+    return (9 + 6 + 3 + 3 + 6 + 6 + 30 + 7 * n_thrusters + 36 + m * m + 4 * m + 3 + 2 * n
+            + 2 * n_locked + 6 + 6 + 36 + (n + 1) * WORK_COLS
+            + solve_work_size(m, n, n_locked))
 
 
 def aux_offsets(n: int) -> dict[str, slice]:
@@ -374,15 +411,17 @@ def _sgn(x):  # noqa: ANN001, ANN202
 
 @nb.njit(cache=True)
 def coupled_rhs(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, sp: Array,
-                locked: Array, wp: Array, x: Array, u: Array, qref: Array, V: Array,
+                locked: Array, wp: Array, jidx: Array, work: Array, x: Array, u: Array,
+                qref: Array, V: Array,
                 compute_V: bool, F_world: Array, M_end: Array, top_tension: float,
                 tether_on: bool, dx: Array, aux: Array) -> int:
     """Derivative of the mech state of the hull + chain system (``rov_system.evaluate``).
 
     Parameters
     ----------
-    hp, hc, tp, chain, drives, sp, locked, wp : ndarray
-        :attr:`CoupledPack.rhs_args`.
+    hp, hc, tp, chain, drives, sp, locked, wp, jidx, work : ndarray
+        :attr:`CoupledPack.rhs_args` (``work`` is written: every temporary of the call lives
+        there, none is allocated).
     x : ndarray
         Mech state (``rov_system`` layout up to the tether part).
     u : ndarray (k,)
@@ -418,11 +457,67 @@ def coupled_rhs(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, sp
     dyn = sp[S_DYN] > 0.5
     fric_on = sp[S_FRIC] > 0.5
     nl = locked.size
+    nt = tp.shape[0]
+    m = 6 + n
+    # views into the work vector (coupled_work_size)
+    o = 0
+    R = work[o:o + 9].reshape((3, 3))
+    o += 9
+    nu = work[o:o + 6]
+    o += 6
+    npt = 1 if tether_on else 0
+    pts = work[o:o + 3 * npt].reshape((npt, 3))
+    o += 3
+    frc = work[o:o + 3 * npt].reshape((npt, 3))
+    o += 3
+    fh = work[o:o + 6]
+    o += 6
+    z6 = work[o:o + 6]
+    o += 6
+    parts = work[o:o + 30].reshape((5, 6))
+    o += 30
+    thr = work[o:o + 7 * nt].reshape((nt, 7))
+    o += 7 * nt
+    Z66 = work[o:o + 36].reshape((6, 6))
+    o += 36
+    M = work[o:o + m * m].reshape((m, m))
+    o += m * m
+    h = work[o:o + m]
+    o += m
+    f = work[o:o + m]
+    o += m
+    v = work[o:o + m]
+    o += m
+    acc = work[o:o + m]
+    o += m
+    grav = work[o:o + 3]
+    o += 3
+    tau_f = work[o:o + n]
+    o += n
+    stuck = work[o:o + n]
+    o += n
+    lam = work[o:o + nl]
+    o += nl
+    zl = work[o:o + nl]
+    o += nl
+    a_b = work[o:o + 6]
+    o += 6
+    rhs6 = work[o:o + 6]
+    o += 6
+    Mbb = work[o:o + 36].reshape((6, 6))
+    o += 36
+    ftw = work[o:o + (n + 1) * WORK_COLS].reshape((n + 1, WORK_COLS))
+    o += (n + 1) * WORK_COLS
+    ssw = work[o:]
+    for a in range(6):
+        z6[a] = 0.0
+        for b in range(6):
+            Z66[a, b] = 0.0
+    for j in range(nl):
+        zl[j] = 0.0
     for a in range(nm):
         dx[a] = 0.0
-    R = np.empty((3, 3))
     quat_matrix(x[3:7], R)
-    nu = np.empty(6)
     for a in range(6):
         nu[a] = x[7 + a]
     for j in range(nl):
@@ -431,78 +526,102 @@ def coupled_rhs(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, sp
         winch_rhs(wp, x[iw:iw + 3], top_tension, dx[iw:iw + 3])
     # hull (thrusters, restoring, damping, Coriolis, current, tether point load)
     r0, r1, r2 = hp[H_TP], hp[H_TP + 1], hp[H_TP + 2]
-    npt = 1 if tether_on else 0
-    pts = np.empty((npt, 3))
-    frc = np.empty((npt, 3))
     if tether_on:
         for a in range(3):
             pts[0, a] = hp[H_TP + a]
             frc[0, a] = F_world[a]
-    fh = np.empty(6)
-    parts = np.empty((5, 6))
-    thr = np.empty((tp.shape[0], 7))
-    st = hull_terms(hp, hc, tp, x, u, np.zeros(6), pts, frc, fh, dx[13:iq], parts, thr)
+    st = hull_terms(hp, hc, tp, x, u, z6, pts, frc, fh, dx[13:iq], parts, thr)
     if st != 0:
         return st
-    # platform: M_fb, h_fb with the hull (and the tether end node) as the base
-    IB = np.empty((6, 6))
-    for a in range(6):
-        for b in range(6):
-            IB[a, b] = hp[H_M + 6 * a + b]
-    Mb = np.zeros((3, 3))
-    if tether_on:
-        T1 = np.empty((3, 3))
-        for a in range(3):
-            for b in range(3):
-                s = 0.0
-                for k in range(3):
-                    s += M_end[a, k] * R[k, b]
-                T1[a, b] = s
-        for a in range(3):
-            for b in range(3):
-                s = 0.0
-                for k in range(3):
-                    s += R[k, a] * T1[k, b]
-                Mb[a, b] = s
-        # I6 = J^T Mb J with J = [1, -r^]: [[Mb, -Mb r^], [r^ Mb, -r^ Mb r^]]
-        Sk = np.empty((3, 3))
-        Sk[0, 0], Sk[0, 1], Sk[0, 2] = 0.0, -r2, r1
-        Sk[1, 0], Sk[1, 1], Sk[1, 2] = r2, 0.0, -r0
-        Sk[2, 0], Sk[2, 1], Sk[2, 2] = -r1, r0, 0.0
-        MS = np.empty((3, 3))
-        SM = np.empty((3, 3))
-        for a in range(3):
-            for b in range(3):
-                s1 = 0.0
-                s2 = 0.0
-                for k in range(3):
-                    s1 += Mb[a, k] * Sk[k, b]
-                    s2 += Sk[a, k] * Mb[k, b]
-                MS[a, b] = s1
-                SM[a, b] = s2
-        for a in range(3):
-            for b in range(3):
-                s3 = 0.0
-                for k in range(3):
-                    s3 += SM[a, k] * Sk[k, b]
-                IB[a, b] += Mb[a, b]
-                IB[a, 3 + b] += -MS[a, b]
-                IB[3 + a, b] += SM[a, b]
-                IB[3 + a, 3 + b] += -s3
-    m = 6 + n
-    M = np.empty((m, m))
-    h = np.empty(m)
-    grav = np.array([0.0, 0.0, sp[S_G]])
-    # the hull's own velocity terms are in its f: the bias takes a zero base inertia, the
+    # platform: M_fb, h_fb with the hull (and the tether end node) as the base; the
+    # hull's own velocity terms are in its f: the bias takes a zero base inertia, the
     # base block of M the hull's (and end node's) inertia
-    floating_terms(chain, x[iq:iq + n], x[iqd:iqd + n], nu, np.zeros((6, 6)),
-                   np.zeros((6, 6)), R, grav, M, h)
+    grav[0] = 0.0
+    grav[1] = 0.0
+    grav[2] = sp[S_G]
+    floating_terms(chain, x[iq:iq + n], x[iqd:iqd + n], nu, Z66, Z66, R, grav, M, h, ftw)
     for a in range(6):
         for b in range(6):
-            M[a, b] += IB[a, b]
+            M[a, b] += hp[H_M + 6 * a + b]
     for j in range(n):
         M[6 + j, 6 + j] += drives[j, D_REFL]
     if tether_on:
+        # end node: Mb = R^T M_end R at the attachment point r; I6 = J^T Mb J with
+        # J = [1, -r^]: [[Mb, -Mb r^], [r^ Mb, -r^ Mb r^]]
+        t00 = M_end[0, 0] * R[0, 0] + M_end[0, 1] * R[1, 0] + M_end[0, 2] * R[2, 0]
+        t01 = M_end[0, 0] * R[0, 1] + M_end[0, 1] * R[1, 1] + M_end[0, 2] * R[2, 1]
+        t02 = M_end[0, 0] * R[0, 2] + M_end[0, 1] * R[1, 2] + M_end[0, 2] * R[2, 2]
+        t10 = M_end[1, 0] * R[0, 0] + M_end[1, 1] * R[1, 0] + M_end[1, 2] * R[2, 0]
+        t11 = M_end[1, 0] * R[0, 1] + M_end[1, 1] * R[1, 1] + M_end[1, 2] * R[2, 1]
+        t12 = M_end[1, 0] * R[0, 2] + M_end[1, 1] * R[1, 2] + M_end[1, 2] * R[2, 2]
+        t20 = M_end[2, 0] * R[0, 0] + M_end[2, 1] * R[1, 0] + M_end[2, 2] * R[2, 0]
+        t21 = M_end[2, 0] * R[0, 1] + M_end[2, 1] * R[1, 1] + M_end[2, 2] * R[2, 1]
+        t22 = M_end[2, 0] * R[0, 2] + M_end[2, 1] * R[1, 2] + M_end[2, 2] * R[2, 2]
+        b00 = R[0, 0] * t00 + R[1, 0] * t10 + R[2, 0] * t20
+        b01 = R[0, 0] * t01 + R[1, 0] * t11 + R[2, 0] * t21
+        b02 = R[0, 0] * t02 + R[1, 0] * t12 + R[2, 0] * t22
+        b10 = R[0, 1] * t00 + R[1, 1] * t10 + R[2, 1] * t20
+        b11 = R[0, 1] * t01 + R[1, 1] * t11 + R[2, 1] * t21
+        b12 = R[0, 1] * t02 + R[1, 1] * t12 + R[2, 1] * t22
+        b20 = R[0, 2] * t00 + R[1, 2] * t10 + R[2, 2] * t20
+        b21 = R[0, 2] * t01 + R[1, 2] * t11 + R[2, 2] * t21
+        b22 = R[0, 2] * t02 + R[1, 2] * t12 + R[2, 2] * t22
+        # MS = Mb r^ (columns: Mb (r x e_c)), SM = r^ Mb (columns: r x Mb e_c)
+        ms00 = b01 * r2 - b02 * r1
+        ms01 = b02 * r0 - b00 * r2
+        ms02 = b00 * r1 - b01 * r0
+        ms10 = b11 * r2 - b12 * r1
+        ms11 = b12 * r0 - b10 * r2
+        ms12 = b10 * r1 - b11 * r0
+        ms20 = b21 * r2 - b22 * r1
+        ms21 = b22 * r0 - b20 * r2
+        ms22 = b20 * r1 - b21 * r0
+        sm00 = r1 * b20 - r2 * b10
+        sm01 = r1 * b21 - r2 * b11
+        sm02 = r1 * b22 - r2 * b12
+        sm10 = r2 * b00 - r0 * b20
+        sm11 = r2 * b01 - r0 * b21
+        sm12 = r2 * b02 - r0 * b22
+        sm20 = r0 * b10 - r1 * b00
+        sm21 = r0 * b11 - r1 * b01
+        sm22 = r0 * b12 - r1 * b02
+        # r^ Mb r^ = SM r^
+        M[0, 0] += b00
+        M[0, 1] += b01
+        M[0, 2] += b02
+        M[1, 0] += b10
+        M[1, 1] += b11
+        M[1, 2] += b12
+        M[2, 0] += b20
+        M[2, 1] += b21
+        M[2, 2] += b22
+        M[0, 3] -= ms00
+        M[0, 4] -= ms01
+        M[0, 5] -= ms02
+        M[1, 3] -= ms10
+        M[1, 4] -= ms11
+        M[1, 5] -= ms12
+        M[2, 3] -= ms20
+        M[2, 4] -= ms21
+        M[2, 5] -= ms22
+        M[3, 0] += sm00
+        M[3, 1] += sm01
+        M[3, 2] += sm02
+        M[4, 0] += sm10
+        M[4, 1] += sm11
+        M[4, 2] += sm12
+        M[5, 0] += sm20
+        M[5, 1] += sm21
+        M[5, 2] += sm22
+        M[3, 3] -= sm01 * r2 - sm02 * r1
+        M[3, 4] -= sm02 * r0 - sm00 * r2
+        M[3, 5] -= sm00 * r1 - sm01 * r0
+        M[4, 3] -= sm11 * r2 - sm12 * r1
+        M[4, 4] -= sm12 * r0 - sm10 * r2
+        M[4, 5] -= sm10 * r1 - sm11 * r0
+        M[5, 3] -= sm21 * r2 - sm22 * r1
+        M[5, 4] -= sm22 * r0 - sm20 * r2
+        M[5, 5] -= sm20 * r1 - sm21 * r0
         wx, wy, wz = nu[3], nu[4], nu[5]
         vp0 = nu[0] + (wy * r2 - wz * r1)
         vp1 = nu[1] + (wz * r0 - wx * r2)
@@ -510,26 +629,24 @@ def coupled_rhs(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, sp
         c0 = wy * vp2 - wz * vp1
         c1 = wz * vp0 - wx * vp2
         c2 = wx * vp1 - wy * vp0
-        fb0 = Mb[0, 0] * c0 + Mb[0, 1] * c1 + Mb[0, 2] * c2
-        fb1 = Mb[1, 0] * c0 + Mb[1, 1] * c1 + Mb[1, 2] * c2
-        fb2 = Mb[2, 0] * c0 + Mb[2, 1] * c1 + Mb[2, 2] * c2
+        fb0 = b00 * c0 + b01 * c1 + b02 * c2
+        fb1 = b10 * c0 + b11 * c1 + b12 * c2
+        fb2 = b20 * c0 + b21 * c1 + b22 * c2
         h[0] += fb0
         h[1] += fb1
         h[2] += fb2
         h[3] += r1 * fb2 - r2 * fb1
         h[4] += r2 * fb0 - r0 * fb2
         h[5] += r0 * fb1 - r1 * fb0
-    f = np.empty(m)
     for a in range(6):
         f[a] = fh[a] - h[a]
     q = x[iq:iq + n]
     qd = x[iqd:iqd + n]
     # joint controller (rov_system.JointController): feed-forward + PID, in volts
-    a_b = np.zeros(6)
+    for a in range(6):
+        a_b[a] = 0.0
     if compute_V:
         if sp[S_FF] > 0.5:
-            rhs6 = np.empty(6)
-            Mbb = np.empty((6, 6))
             for a in range(6):
                 s = f[a]
                 for j in range(n):
@@ -537,10 +654,9 @@ def coupled_rhs(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, sp
                 rhs6[a] = s
                 for b in range(6):
                     Mbb[a, b] = M[a, b]
-            if nl:
-                st = kkt_solve(Mbb, rhs6, locked, np.zeros(nl), a_b, np.empty(nl))
-            else:
-                st = lu_solve(Mbb, rhs6, a_b)
+            # the hull block with the locks (no joint friction): the locked solve
+            st = stick_slip_solve(Mbb, rhs6, rhs6, jidx[:0], drives[:0, D_FRIC:D_FRIC + 7],
+                                  locked, zl, False, a_b, tau_f[:0], stuck[:0], lam, ssw)
             if st != 0:
                 return 100 + st
         for j in range(n):
@@ -581,24 +697,17 @@ def coupled_rhs(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, sp
         aux[n + j] = TJ
         f[6 + j] = TJ - h[6 + j]
     # the coupled solve with stick-slip joints and locks
-    v = np.empty(m)
     for a in range(6):
         v[a] = nu[a]
-    jidx = np.empty(n, dtype=np.int64)
     for j in range(n):
         v[6 + j] = qd[j]
-        jidx[j] = 6 + j
-    acc = np.empty(m)
-    tau_f = np.empty(n)
-    stuck = np.empty(n, dtype=np.bool_)
-    lam = np.empty(nl)
-    st = stick_slip_solve(M, f, v, jidx, drives[:, D_FRIC:D_FRIC + 7], locked, np.zeros(nl),
-                          fric_on, acc, tau_f, stuck, lam)
+    st = stick_slip_solve(M, f, v, jidx, drives[:, D_FRIC:D_FRIC + 7], locked, zl, fric_on,
+                          acc, tau_f, stuck, lam, ssw)
     if st != 0:
         return 100 + st
     for j in range(n):
         aux[2 * n + j] = tau_f[j]
-        aux[3 * n + j] = 1.0 if stuck[j] else 0.0
+        aux[3 * n + j] = stuck[j]
     o = 4 * n
     for a in range(6):
         aux[o + a] = 0.0
@@ -607,15 +716,15 @@ def coupled_rhs(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, sp
     for j in range(nl):
         aux[o + locked[j]] = lam[j]
     if tether_on:
-        Fb = np.empty(3)
-        for a in range(3):
-            Fb[a] = R[0, a] * F_world[0] + R[1, a] * F_world[1] + R[2, a] * F_world[2]
-        aux[o + 12] = Fb[0]
-        aux[o + 13] = Fb[1]
-        aux[o + 14] = Fb[2]
-        aux[o + 15] = r1 * Fb[2] - r2 * Fb[1]
-        aux[o + 16] = r2 * Fb[0] - r0 * Fb[2]
-        aux[o + 17] = r0 * Fb[1] - r1 * Fb[0]
+        Fb0 = R[0, 0] * F_world[0] + R[1, 0] * F_world[1] + R[2, 0] * F_world[2]
+        Fb1 = R[0, 1] * F_world[0] + R[1, 1] * F_world[1] + R[2, 1] * F_world[2]
+        Fb2 = R[0, 2] * F_world[0] + R[1, 2] * F_world[1] + R[2, 2] * F_world[2]
+        aux[o + 12] = Fb0
+        aux[o + 13] = Fb1
+        aux[o + 14] = Fb2
+        aux[o + 15] = r1 * Fb2 - r2 * Fb1
+        aux[o + 16] = r2 * Fb0 - r0 * Fb2
+        aux[o + 17] = r0 * Fb1 - r1 * Fb0
     # kinematics
     for a in range(3):
         dx[a] = R[a, 0] * nu[0] + R[a, 1] * nu[1] + R[a, 2] * nu[2]
@@ -727,8 +836,9 @@ def _log_loads(res, row, k):  # noqa: ANN001, ANN202
 
 @nb.njit(cache=True)
 def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, sp: Array,
-                  locked: Array, wp: Array, tpar: Array, x0: Array, n_steps: int, H: float,
-                  per_out: int, courant: float, winch_subcycle: bool, U: Array, QR: Array,
+                  locked: Array, wp: Array, jidx: Array, work: Array, tpar: Array, x0: Array,
+                  n_steps: int, H: float, per_out: int, courant: float, winch_subcycle: bool,
+                  U: Array, QR: Array,
                   X_out: Array, V_in: Array, hold_V: bool, TOPC: Array, W: Array,
                   wdepth: float, t_start: float, LOG: Array) -> tuple[int, int, int, int]:
     """``n_steps`` macro steps of the multirate scheme in one compiled call.
@@ -743,7 +853,7 @@ def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, 
 
     Parameters
     ----------
-    hp, hc, tp, chain, drives, sp, locked, wp, tpar : ndarray
+    hp, hc, tp, chain, drives, sp, locked, wp, jidx, work, tpar : ndarray
         :attr:`CoupledPack.loop_args`.
     x0 : ndarray
         Full state at the first step (mech part, then the tether's free nodes).
@@ -907,8 +1017,8 @@ def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, 
         if hold_V:
             for j in range(n):
                 V[j] = V_in[j]
-        st = coupled_rhs(hp, hc, tp, chain, drives, sp, locked, wp, xm, U[j0], QR[j0], V,
-                         not hold_V, F0, Mend, T0, tether, k1, aux)
+        st = coupled_rhs(hp, hc, tp, chain, drives, sp, locked, wp, jidx, work, xm, U[j0],
+                         QR[j0], V, not hold_V, F0, Mend, T0, tether, k1, aux)
         if st != 0:
             return st, step, n_rhs, n_teth
         for j in range(n):
@@ -973,20 +1083,20 @@ def run_multirate(hp: Array, hc: Array, tp: Array, chain: Array, drives: Array, 
         t_half = j0 + 1
         for a in range(nm):
             xs[a] = xm[a] + H / 2 * k1[a]
-        st = coupled_rhs(hp, hc, tp, chain, drives, sp, locked, wp, xs, U[t_half],
-                         QR[t_half], V, False, Fh, Mend, Th, tether, k2, aux)
+        st = coupled_rhs(hp, hc, tp, chain, drives, sp, locked, wp, jidx, work, xs,
+                         U[t_half], QR[t_half], V, False, Fh, Mend, Th, tether, k2, aux)
         if st != 0:
             return st, step, n_rhs, n_teth
         for a in range(nm):
             xs[a] = xm[a] + H / 2 * k2[a]
-        st = coupled_rhs(hp, hc, tp, chain, drives, sp, locked, wp, xs, U[t_half],
-                         QR[t_half], V, False, Fh, Mend, Th, tether, k3, aux)
+        st = coupled_rhs(hp, hc, tp, chain, drives, sp, locked, wp, jidx, work, xs,
+                         U[t_half], QR[t_half], V, False, Fh, Mend, Th, tether, k3, aux)
         if st != 0:
             return st, step, n_rhs, n_teth
         for a in range(nm):
             xs[a] = xm[a] + H * k3[a]
-        st = coupled_rhs(hp, hc, tp, chain, drives, sp, locked, wp, xs, U[j0 + 2],
-                         QR[j0 + 2], V, False, Fe, Mend, Te, tether, k4, aux)
+        st = coupled_rhs(hp, hc, tp, chain, drives, sp, locked, wp, jidx, work, xs,
+                         U[j0 + 2], QR[j0 + 2], V, False, Fe, Mend, Te, tether, k4, aux)
         if st != 0:
             return st, step, n_rhs, n_teth
         n_rhs += 3
