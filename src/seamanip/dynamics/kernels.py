@@ -23,7 +23,15 @@ Algorithms*: CRBA Table 6.2, RNEA Table 5.1):
   equality-constrained solve of ``M a = f + E lambda``, ``E^T a = target``, and the
   stick-slip / DOF-lock iteration of
   :func:`seamanip.systems.rmp.stick_slip_accelerations` (friction off: the plain locked
-  solve of ``rov_system._solve``).
+  solve of ``rov_system._solve``), the latter on one Cholesky factor of the mass matrix
+  per call (the bordered LU system as its fallback).
+
+The single-sample kernels (:func:`floating_terms`, :func:`rnea`, :func:`mass_matrix`) work
+on 3x3 rotations, origins and 3x3 inertia blocks with scalar locals: the pose of each link
+in its parent from the table, the composite inertia carried to the parent as rotated
+blocks plus the shift terms (:func:`_congruence`), the RNEA's twist, acceleration and
+gravity as scalars; :func:`floating_terms` and :func:`stick_slip_solve` allocate nothing
+(work buffers from :func:`work_buffer` and :func:`solve_work_size`).
 
 Written by hand as ``numba.njit(cache=True)`` loops on float64 arrays: the numpy
 recursions are vectorised over time and pay ~40 us of call overhead per single sample

@@ -25,8 +25,10 @@ system; ``system`` is an ``rov_system.ROVSystem`` or anything with its attribute
 winch_command, tether, tether_top, tether_length``). Then:
 
 * :func:`coupled_rhs` ``(*pk.rhs_args, x, u, qref, V, compute_V, F_world, M_end,
-  top_tension, tether_on, dx, aux) -> status`` is ``rov_system.evaluate(system, t, x,
-  commands, voltage=V, tether_force=(F_world, M_end, top_tension))`` on the non-tether
+  top_tension, tether_on, dx, aux) -> status`` (its temporaries are views of the pack's
+  work vector ``pk.work``: no allocation per call; one call at a time per pack) is
+  ``rov_system.evaluate(system, t, x, commands, voltage=V, tether_force=(F_world, M_end,
+  top_tension))`` on the non-tether
   ("mech") part of the state: ``x`` the mech state (``rov_system``'s layout, tether part
   absent or ignored), ``u`` the thruster commands at ``t``, ``qref`` (3, n) the joint
   reference ``q_d, qd_d, qdd_d`` at ``t``; with ``compute_V`` the controller runs and

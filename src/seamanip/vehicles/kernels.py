@@ -173,6 +173,16 @@ def current_at(hp: Array, cp: Array, z: float, vc: Array, dvc: Array) -> None:
     -------
     None
     """
+    sp, g = _current(hp, cp, z)
+    for a in range(3):
+        vc[a] = sp * hp[H_CDIR + a]
+        dvc[a] = g * hp[H_CDIR + a]
+    vc[2] += hp[H_CVERT]
+
+
+@nb.njit(cache=True)
+def _current(hp, cp, z):  # noqa: ANN001, ANN202
+    """Current speed and its depth gradient at depth ``z`` (scalars of :func:`current_at`)."""
     k = cp.shape[1]
     zs = cp[0]
     ss = cp[1]
@@ -191,23 +201,30 @@ def current_at(hp: Array, cp: Array, z: float, vc: Array, dvc: Array) -> None:
         while j < k - 2 and zs[j + 1] <= z:
             j += 1
         g = (ss[j + 1] - ss[j]) / (zs[j + 1] - zs[j])
-    for a in range(3):
-        vc[a] = sp * hp[H_CDIR + a]
-        dvc[a] = g * hp[H_CDIR + a]
-    vc[2] += hp[H_CVERT]
+    return sp, g
 
 
 @nb.njit(cache=True)
-def _cross_term(hp, o, v, out, sign):  # noqa: ANN001, ANN202
-    """``out += sign * v x* (M v)`` with ``M`` the 6x6 at ``hp[o:o+36]``."""
-    ph = np.empty(6)
-    for a in range(6):
-        s = 0.0
-        for b in range(6):
-            s += hp[o + 6 * a + b] * v[b]
-        ph[a] = s
-    px, py, pz, hx, hy, hz = ph[0], ph[1], ph[2], ph[3], ph[4], ph[5]
-    u, vv, w, p, q, r = v[0], v[1], v[2], v[3], v[4], v[5]
+def _cross_term(hp, o, u, vv, w, p, q, r, out, sign):  # noqa: ANN001, ANN202
+    """``out += sign * v x* (M v)`` with ``M`` the 6x6 at ``hp[o:o+36]``, ``v`` as scalars."""
+    ph = (hp[o] * u + hp[o + 1] * vv + hp[o + 2] * w + hp[o + 3] * p + hp[o + 4] * q
+          + hp[o + 5] * r)
+    o += 6
+    py = (hp[o] * u + hp[o + 1] * vv + hp[o + 2] * w + hp[o + 3] * p + hp[o + 4] * q
+          + hp[o + 5] * r)
+    o += 6
+    pz = (hp[o] * u + hp[o + 1] * vv + hp[o + 2] * w + hp[o + 3] * p + hp[o + 4] * q
+          + hp[o + 5] * r)
+    o += 6
+    hx = (hp[o] * u + hp[o + 1] * vv + hp[o + 2] * w + hp[o + 3] * p + hp[o + 4] * q
+          + hp[o + 5] * r)
+    o += 6
+    hy = (hp[o] * u + hp[o + 1] * vv + hp[o + 2] * w + hp[o + 3] * p + hp[o + 4] * q
+          + hp[o + 5] * r)
+    o += 6
+    hz = (hp[o] * u + hp[o + 1] * vv + hp[o + 2] * w + hp[o + 3] * p + hp[o + 4] * q
+          + hp[o + 5] * r)
+    px = ph
     out[0] += sign * (q * pz - r * py)
     out[1] += sign * (r * px - p * pz)
     out[2] += sign * (p * py - q * px)
@@ -251,41 +268,65 @@ def hull_terms(hp: Array, cp: Array, tp: Array, x: Array, u: Array, wrench_body:
     -------
     int
         0, or ``1 + i`` if ``u[i]`` is not finite or outside [-1, 1] (nothing computed).
+
+    Notes
+    -----
+    Allocates nothing: the rotation, twist, relative velocity and current terms are scalar
+    locals; the thruster bank reads ``nu_r`` from ``parts[3]`` before the damping overwrites
+    that row.
     """
     n = tp.shape[0]
     for i in range(n):
         if not (abs(u[i]) <= 1.0):
             return 1 + i
-    R = np.empty((3, 3))
-    quat_matrix(x[3:7], R)
-    nu = np.empty(6)
-    for a in range(6):
-        nu[a] = 0.0 if hp[H_LOCK + a] > 0.5 else x[7 + a]
-    nu_r = nu.copy()
+    # rotation (quat_matrix) and twist as scalars: no temporaries
+    nq = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
+    qw, qx, qy, qz = x[3] / nq, x[4] / nq, x[5] / nq, x[6] / nq
+    R00 = 1 - 2 * (qy * qy + qz * qz)
+    R01 = 2 * (qx * qy - qw * qz)
+    R02 = 2 * (qx * qz + qw * qy)
+    R10 = 2 * (qx * qy + qw * qz)
+    R11 = 1 - 2 * (qx * qx + qz * qz)
+    R12 = 2 * (qy * qz - qw * qx)
+    R20 = 2 * (qx * qz - qw * qy)
+    R21 = 2 * (qy * qz + qw * qx)
+    R22 = 1 - 2 * (qx * qx + qy * qy)
+    n0 = 0.0 if hp[H_LOCK] > 0.5 else x[7]
+    n1 = 0.0 if hp[H_LOCK + 1] > 0.5 else x[8]
+    n2 = 0.0 if hp[H_LOCK + 2] > 0.5 else x[9]
+    n3 = 0.0 if hp[H_LOCK + 3] > 0.5 else x[10]
+    n4 = 0.0 if hp[H_LOCK + 4] > 0.5 else x[11]
+    n5 = 0.0 if hp[H_LOCK + 5] > 0.5 else x[12]
+    r0, r1, r2 = n0, n1, n2  # nu_r = nu - [R^T V_c; 0]
     still = hp[H_STILL] > 0.5
-    nuc_dot = np.zeros(3)
+    c0 = c1 = c2 = 0.0  # nu_c_dot
     if not still:
-        vc = np.empty(3)
-        dvc = np.empty(3)
-        current_at(hp, cp, x[2], vc, dvc)
-        vcb = np.empty(3)
-        for a in range(3):
-            vcb[a] = R[0, a] * vc[0] + R[1, a] * vc[1] + R[2, a] * vc[2]
-            nu_r[a] -= vcb[a]
-        z_dot = R[2, 0] * nu[0] + R[2, 1] * nu[1] + R[2, 2] * nu[2]
-        wx, wy, wz = nu[3], nu[4], nu[5]
-        nuc_dot[0] = -(wy * vcb[2] - wz * vcb[1])
-        nuc_dot[1] = -(wz * vcb[0] - wx * vcb[2])
-        nuc_dot[2] = -(wx * vcb[1] - wy * vcb[0])
-        for a in range(3):
-            nuc_dot[a] += (R[0, a] * (dvc[0] * z_dot) + R[1, a] * (dvc[1] * z_dot)
-                           + R[2, a] * (dvc[2] * z_dot))
+        spd, grd = _current(hp, cp, x[2])
+        vx = spd * hp[H_CDIR]
+        vy = spd * hp[H_CDIR + 1]
+        vz = spd * hp[H_CDIR + 2] + hp[H_CVERT]
+        b0 = R00 * vx + R10 * vy + R20 * vz
+        b1 = R01 * vx + R11 * vy + R21 * vz
+        b2 = R02 * vx + R12 * vy + R22 * vz
+        r0 -= b0
+        r1 -= b1
+        r2 -= b2
+        z_dot = R20 * n0 + R21 * n1 + R22 * n2
+        dx_ = grd * hp[H_CDIR] * z_dot
+        dy_ = grd * hp[H_CDIR + 1] * z_dot
+        dz_ = grd * hp[H_CDIR + 2] * z_dot
+        c0 = -(n4 * b2 - n5 * b1) + (R00 * dx_ + R10 * dy_ + R20 * dz_)
+        c1 = -(n5 * b0 - n3 * b2) + (R01 * dx_ + R11 * dy_ + R21 * dz_)
+        c2 = -(n3 * b1 - n4 * b0) + (R02 * dx_ + R12 * dy_ + R22 * dz_)
     for k in range(5):
         for a in range(6):
             parts[k, a] = 0.0
     dyn = hp[H_DYN] > 0.5
+    # nu_r into the damping row: the thruster bank's input, then damped in place
+    nr = parts[3]
+    nr[0], nr[1], nr[2], nr[3], nr[4], nr[5] = r0, r1, r2, n3, n4, n5
     if n:
-        thruster_bank(tp, hp[H_RHO], nu_r, x[13:13 + n], u, x[13 + n:13 + 2 * n] if dyn
+        thruster_bank(tp, hp[H_RHO], nr, x[13:13 + n], u, x[13 + n:13 + 2 * n] if dyn
                       else x[13:13 + n], dyn, thr, parts[0])
         for i in range(n):
             motor_dot[i] = thr[i, 5]
@@ -297,9 +338,9 @@ def hull_terms(hp: Array, cp: Array, tp: Array, x: Array, u: Array, wrench_body:
         te[a] = wrench_body[a]
     for j in range(load_points.shape[0]):
         Fx, Fy, Fz = load_forces_ned[j, 0], load_forces_ned[j, 1], load_forces_ned[j, 2]
-        fb0 = Fx * R[0, 0] + Fy * R[1, 0] + Fz * R[2, 0]
-        fb1 = Fx * R[0, 1] + Fy * R[1, 1] + Fz * R[2, 1]
-        fb2 = Fx * R[0, 2] + Fy * R[1, 2] + Fz * R[2, 2]
+        fb0 = Fx * R00 + Fy * R10 + Fz * R20
+        fb1 = Fx * R01 + Fy * R11 + Fz * R21
+        fb2 = Fx * R02 + Fy * R12 + Fz * R22
         rx, ry, rz = load_points[j, 0], load_points[j, 1], load_points[j, 2]
         te[0] += fb0
         te[1] += fb1
@@ -310,7 +351,7 @@ def hull_terms(hp: Array, cp: Array, tp: Array, x: Array, u: Array, wrench_body:
     # restoring
     W, B = hp[H_W], hp[H_B]
     if W != 0.0 or B != 0.0:
-        d0, d1, d2 = R[2, 0], R[2, 1], R[2, 2]
+        d0, d1, d2 = R20, R21, R22
         gx, gy, gz = hp[H_RG], hp[H_RG + 1], hp[H_RG + 2]
         bx, by, bz = hp[H_RB], hp[H_RB + 1], hp[H_RB + 2]
         tg = parts[2]
@@ -322,14 +363,15 @@ def hull_terms(hp: Array, cp: Array, tp: Array, x: Array, u: Array, wrench_body:
         tg[5] = W * (gx * d1 - gy * d0) - B * (bx * d1 - by * d0)
     # damping
     for a in range(6):
-        parts[3, a] = -(hp[H_LIN + a] + hp[H_QUAD + a] * abs(nu_r[a])) * nu_r[a]
+        ra = nr[a]
+        nr[a] = -(hp[H_LIN + a] + hp[H_QUAD + a] * abs(ra)) * ra
     # Coriolis (rigid on nu, added mass on nu_r) and the current's added-mass term
-    _cross_term(hp, H_MRB, nu, parts[4], -1.0)
-    _cross_term(hp, H_MA, nu_r, parts[4], -1.0)
+    _cross_term(hp, H_MRB, n0, n1, n2, n3, n4, n5, parts[4], -1.0)
+    _cross_term(hp, H_MA, r0, r1, r2, n3, n4, n5, parts[4], -1.0)
     if not still:
         for a in range(6):
-            parts[4, a] += (hp[H_MA + 6 * a] * nuc_dot[0] + hp[H_MA + 6 * a + 1] * nuc_dot[1]
-                            + hp[H_MA + 6 * a + 2] * nuc_dot[2])
+            parts[4, a] += (hp[H_MA + 6 * a] * c0 + hp[H_MA + 6 * a + 1] * c1
+                            + hp[H_MA + 6 * a + 2] * c2)
     for a in range(6):
         f[a] = parts[0, a] + parts[1, a] + parts[2, a] + parts[3, a] + parts[4, a]
     return 0
