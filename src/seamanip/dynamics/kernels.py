@@ -1133,10 +1133,10 @@ def solve_work_size(m: int, n: int, nl: int) -> int:
     Returns
     -------
     int
-        ``m (m + c + 1) + c (2 c + 4) + 3 n`` with ``c = nl + n``.
+        ``m (m + c + 1) + c (c + 4) + 3 n`` with ``c = nl + n``.
     """
     c = nl + n
-    return m * (m + c + 1) + c * (2 * c + 4) + 3 * n
+    return m * (m + c + 1) + c * (c + 4) + 3 * n
 
 
 @nb.njit(cache=True)
@@ -1158,6 +1158,28 @@ def _cholesky(A, L, o, m, stride):  # noqa: ANN001, ANN202
             for k in range(j):
                 t -= L[o + stride * r + k] * L[o + stride * j + k]
             L[o + stride * r + j] = t / d
+    return 0
+
+
+@nb.njit(cache=True)
+def _cholesky_inplace(L, o, m):  # noqa: ANN001, ANN202
+    """Lower Cholesky factor of the m x m matrix at ``L[o:o + m m]`` (row-major), in place.
+
+    Returns 1 if it is not positive definite.
+    """
+    for j in range(m):
+        s = L[o + m * j + j]
+        for k in range(j):
+            s -= L[o + m * j + k] * L[o + m * j + k]
+        if not s > 0.0:
+            return 1
+        d = math.sqrt(s)
+        L[o + m * j + j] = d
+        for r in range(j + 1, m):
+            t = L[o + m * r + j]
+            for k in range(j):
+                t -= L[o + m * r + k] * L[o + m * j + k]
+            L[o + m * r + j] = t / d
     return 0
 
 
@@ -1234,13 +1256,12 @@ def stick_slip_solve(M: Array, f: Array, v: Array, jidx: Array, fric: Array, loc
     nl = locked.size
     m = f.size
     c = nl + n
-    # work layout: L (m m), Z (m c), y (m), S and its factor (c c each), t (c), lam (c),
+    # work layout: L (m m), Z (m c), y (m), E^T Z factored in place (c c), t (c), lam (c),
     # rows (c), col (c), flags cand / released (n), held index (n)
     oL = 0
     oZ = m * m
     oy = oZ + m * c
-    oS = oy + m
-    oLS = oS + c * c
+    oLS = oy + m
     ot = oLS + c * c
     olam = ot + c
     orow = olam + c
@@ -1313,10 +1334,10 @@ def stick_slip_solve(M: Array, f: Array, v: Array, jidx: Array, fric: Array, loc
                 ip = int(work[orow + p])
                 rp = locked[ip] if ip < nl else jidx[ip - nl]
                 work[ot + p] -= work[oy + rp]
-                for s in range(cs):
+                for s in range(p + 1):
                     iq = int(work[orow + s])
-                    work[oS + cs * p + s] = work[oZ + m * int(work[ocol + iq]) + rp]
-            if _cholesky(work[oS:oS + cs * cs].reshape((cs, cs)), work, oLS, cs, cs) != 0:
+                    work[oLS + cs * p + s] = work[oZ + m * int(work[ocol + iq]) + rp]
+            if _cholesky_inplace(work, oLS, cs) != 0:
                 return _stick_slip_bordered(M, f, v, jidx, fric, locked, a_lock, friction,
                                             a, tau_f, stuck, lam)
             for p in range(cs):
