@@ -13,7 +13,8 @@ real-time factor (simulated over wall and over CPU seconds, from summary.json), 
 of output samples and the size of results.nc. ``RESULT`` holds the same numbers for
 ``run_all.py --memory``.
 
-Run: ``python benchmarks/bench_memory.py [--duration 10800] [--dt 0.1] [--keep DIR]``
+Run: ``python benchmarks/bench_memory.py [--hours 3 | --duration 10800] [--dt 0.1]
+[--keep DIR]`` (``--hours 6``: the run twice as long, to see what grows with it).
 """
 
 from __future__ import annotations
@@ -74,10 +75,14 @@ def main(argv: list[str] | None = None) -> dict[str, float]:
     """
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=3 * 3600.0, help="simulated s")
+    ap.add_argument("--hours", type=float, default=None,
+                    help="simulated hours (instead of --duration)")
     ap.add_argument("--dt", type=float, default=0.1, help="output spacing [s]")
     ap.add_argument("--keep", type=Path, default=None,
                     help="write the scenario and results here (kept) instead of a temp dir")
     a = ap.parse_args(argv)
+    if a.hours is not None:
+        a.duration = 3600.0 * a.hours
     work = Path(tempfile.mkdtemp(prefix="seamanip-memory-")) if a.keep is None else a.keep
     work.mkdir(parents=True, exist_ok=True)
     try:

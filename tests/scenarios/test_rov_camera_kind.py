@@ -129,3 +129,39 @@ def test_long_lines_are_drawn_through_their_envelope():
         seg = y[a:a + m]
         kept = y[i[(i >= a) & (i < a + m)]]
         assert kept.min() == seg.min() and kept.max() == seg.max()
+
+
+def test_streamed_run_equals_the_recorded_one_and_keeps_no_states(monkeypatch):
+    """run() streams the loop's samples into the outputs' arrays (here in blocks of 3):
+    its dataset and its checkpoints' are bit for bit those of the whole record."""
+    from seamanip.scenarios.load import load_scenario
+    from seamanip.sim import loop
+    from seamanip.sim.loop import simulate
+    from seamanip.systems import rov_system as rs
+
+    cfg = load_scenario(ROOT / "scenarios" / "rov_camera_pan_tether.toml").config
+    cfg = cfg.model_copy(update={"simulation": cfg.simulation.model_copy(
+        update={"duration_s": 2.0})})
+    system, commands, x0 = kind.build(cfg)
+    plant = kind._plant(cfg, system, commands, x0)
+    run = simulate(plant, x0, 2.0, dt_out=cfg.outputs.dt_s, method="fixed", step=0.01,
+                   record_outputs=False)
+    res = rs.SimulationResult(run.t, run.x, system.layout)
+    ref = kind._dataset(system, res, rs.paper000_outputs(system, res, commands), cfg)
+    seen = []
+    ctx = RunContext()
+    ctx.checkpoint = lambda data: seen.append(data())
+    ctx.checkpoint_interval_s = 0.0
+    orig = loop.simulate
+
+    def small_blocks(*a, **kw):
+        kw["block_samples"] = 3
+        return orig(*a, **kw)
+
+    monkeypatch.setattr(loop, "simulate", small_blocks)
+    got = kind.run(cfg, ctx)
+    assert got.dataset.identical(ref)
+    assert seen
+    for ds in seen:
+        n = ds.sizes["time"]
+        assert ds.identical(ref.isel(time=slice(0, n)))

@@ -261,6 +261,7 @@ def loop_timing(runs: list[dict[str, float]]) -> dict[str, float]:
     dict
         ``simulated_s`` (summed over the loop's runs), ``wall_s``, ``cpu_s`` (the
         stepping, without checkpoint writing), ``checkpoints`` and ``checkpoint_wall_s``,
+        ``block_wall_s`` (a streamed run's deriving of its blocks, not in ``wall_s``),
         ``real_time_factor`` (simulated over wall time) and ``real_time_factor_cpu``
         (over CPU time: the measure on a shared machine), or ``{}`` without a timed run.
     """
@@ -272,6 +273,9 @@ def loop_timing(runs: list[dict[str, float]]) -> dict[str, float]:
     out = {"simulated_s": round(sim, 6), "wall_s": round(wall, 4), "cpu_s": round(cpu, 4),
            "checkpoints": int(sum(r.get("checkpoints", 0) for r in runs)),
            "checkpoint_wall_s": round(sum(r.get("checkpoint_wall_s", 0.0) for r in runs), 4)}
+    streamed = sum(r.get("block_wall_s", 0.0) for r in runs)
+    if streamed:
+        out["block_wall_s"] = round(streamed, 4)
     if wall > 0:
         out["real_time_factor"] = round(sim / wall, 2)
     if cpu > 0:

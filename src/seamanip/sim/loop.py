@@ -33,6 +33,13 @@ Every scenario runs through :func:`simulate`. The guarantees live here once:
 * **recording without copies**: times, states, held inputs and outputs go into buffers
   allocated before the run for its number of output samples (no per-sample objects, no
   growth); every :class:`Run`, a checkpoint's too, is views of them.
+* **streaming** (opt-in, ``on_block``): the states, held inputs and outputs go into a
+  buffer of ``block_samples`` rows instead; each completed block (and the rows so far,
+  before every checkpoint and at the end) is handed to ``on_block(start, t, x, inputs,
+  outputs)``, which derives what it keeps, and the rows are then reused. The memory of
+  the record is one block, whatever the run's length; only the times (8 bytes per
+  sample) and the controller logs grow. A streamed :class:`Run` keeps only its last
+  state (``first_row = n - 1``).
 * **checkpoints**: ``on_checkpoint(run_so_far)`` is called at most every
   ``checkpoint_every_s`` seconds of wall time (and once at the first output), with a
   :class:`Run` of the samples so far; a kill keeps the last checkpoint. The gap between two
@@ -189,6 +196,12 @@ class Run:
     derived : dict
         What a caller derived from this run and wants to keep with it (a kind's dataset,
         built once for the last checkpoint and the result); dropped with the run.
+    first_row : int
+        Sample index of the first row of ``x``, ``inputs`` and ``outputs``: 0, except in a
+        streamed run (``simulate(on_block=...)``), which holds only its last sample
+        (``n - 1``; the other rows went to ``on_block``).
+    block_wall_s : float
+        Wall time spent in ``on_block`` [s] (not in ``wall_s`` and ``cpu_s``).
     """
 
     t: Array
@@ -208,6 +221,8 @@ class Run:
     n_checkpoints: int = 0
     checkpoint_wall_s: float = 0.0
     derived: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    first_row: int = 0
+    block_wall_s: float = 0.0
 
     @property
     def real_time_factor(self) -> float:
@@ -230,7 +245,7 @@ class Run:
 
         Returns
         -------
-        ndarray (n, size)
+        ndarray (n - first_row, size)
         """
         return self.x[:, self.system.layout[block]]
 
@@ -253,6 +268,10 @@ class Run:
 
         from seamanip.sim.system import describe_inputs
 
+        if self.first_row:
+            raise ValueError(f"Run.to_dataset: a streamed run holds its last sample only "
+                             f"(first_row = {self.first_row}); allowed: a run recorded "
+                             "without on_block (its samples went to on_block)")
         dv: dict[str, Any] = {}
         lay = getattr(self.system, "layout", None)
         if lay is not None and self.x.size:
@@ -535,6 +554,19 @@ class _Columns:
     def view(self) -> dict[str, NDArray[Any]]:
         return {k: b[:self.n] for k, b in self.bufs.items()}
 
+    def last(self) -> dict[str, NDArray[Any]]:
+        """Copies of the last row in use (one row each; none if empty)."""
+        a = max(self.n - 1, 0)
+        return {k: b[a:self.n].copy() for k, b in self.bufs.items()}
+
+    def clear(self) -> None:
+        """Forget the rows in use: the next sample goes to row 0 (buffers kept)."""
+        self.n = 0
+
+
+#: Rows of the block buffer of a streamed run (``simulate(on_block=...)``).
+BLOCK_SAMPLES = 4096
+
 
 class _Recorder:
     """Output samples, finite checks, checkpoints and stop polling.
@@ -542,13 +574,18 @@ class _Recorder:
     Times, states, held inputs and outputs go into preallocated column buffers (sized by
     :meth:`reserve` from the number of output samples), so that recording a sample
     allocates nothing and a :class:`Run` of the samples so far (every checkpoint's) is
-    made of views, not copies.
+    made of views, not copies. With ``on_block`` (streaming) the states, inputs and
+    outputs go into buffers of ``block`` rows, handed to ``on_block`` when full and
+    before every :class:`Run` is made (:meth:`flush`), then reused; only the times are
+    kept for the whole run.
     """
 
     def __init__(self, system: Any, record_outputs: bool, check_finite: bool,
                  on_checkpoint: Callable[[Run], None] | None, checkpoint_every_s: float,
                  should_stop: Callable[[], bool], poll_every_s: float,
-                 field_hint: str | None) -> None:
+                 field_hint: str | None,
+                 on_block: Callable[..., None] | None = None,
+                 block: int = BLOCK_SAMPLES) -> None:
         self.system = system
         self.record_outputs = record_outputs
         self.check_finite = check_finite
@@ -557,9 +594,15 @@ class _Recorder:
         self.stop_fn = should_stop
         self.poll_every = float(poll_every_s)
         self.hint = field_hint
-        self.cols = _Columns()  # "t" and "x"
+        self.on_block = on_block
+        self.block = max(int(block), 1)
+        self.ts = _Columns()  # "t": every sample
+        self.xs = _Columns()  # "x": every sample, or the current block (streaming)
         self.us = _Columns()
         self.ys = _Columns()
+        self.kept: tuple[Array, dict, dict] | None = None  # streaming: the last sample
+        self.block_wall = 0.0
+        self.block_cpu = 0.0
         self.last_cp: float | None = None
         self.cp_wall = 0.0
         self.cp_last_cost = 0.0
@@ -571,12 +614,42 @@ class _Recorder:
 
     @property
     def n(self) -> int:
-        return self.cols.n
+        return self.ts.n
 
     def reserve(self, n_samples: int) -> None:
         """Size the buffers for ``n_samples`` output samples (before the first)."""
-        for c in (self.cols, self.us, self.ys):
-            c.reserve(n_samples)
+        self.ts.reserve(n_samples)
+        rows = n_samples if self.on_block is None else min(n_samples, self.block)
+        for c in (self.xs, self.us, self.ys):
+            c.reserve(rows)
+
+    def flush(self) -> None:
+        """Streaming: hand the rows recorded since the last block to ``on_block``."""
+        k = self.xs.n
+        if self.on_block is None or k == 0:
+            return
+        w0, c0 = _time.perf_counter(), _time.process_time()
+        start = self.n - k
+        self.on_block(start, self.ts.bufs["t"][start:self.n], self.xs.bufs["x"][:k],
+                      self.us.view(), self.ys.view())
+        self.kept = (self.xs.last()["x"], self.us.last(), self.ys.last())
+        for c in (self.xs, self.us, self.ys):
+            c.clear()
+        self.block_wall += _time.perf_counter() - w0
+        self.block_cpu += _time.process_time() - c0
+
+    def record(self) -> tuple[Array, dict[str, Array], dict[str, Array], int]:
+        """States, inputs, outputs and the index of their first row, for a :class:`Run`.
+
+        Views of the buffers; streaming: after :meth:`flush`, copies of the last sample.
+        """
+        if self.on_block is None:
+            return self.states(), self.us.view(), self.ys.view(), 0
+        self.flush()
+        if self.kept is None:
+            return np.empty((0, 0)), {}, {}, 0
+        x, us, ys = self.kept
+        return x, dict(us), dict(ys), self.n - 1
 
     def sample(self, t: float, x: Array, held: Mapping[str, Array],
                ctl: _Controllers, make_run: Callable[[bool], Run]) -> None:
@@ -585,16 +658,22 @@ class _Recorder:
             y = {k: np.asarray(v, float) for k, v in self.system.outputs(t, x, held).items()}
         if self.check_finite:
             self._check(t, x, y, make_run)
-        self.cols.append({"t": t, "x": x})
+        self.ts.append({"t": t})
+        self.xs.append({"x": x})
         self.us.append(held)
         if y is not None:
             self.ys.append(y)
+        if self.on_block is not None and self.xs.n == self.block:
+            self.flush()
         if self.on_checkpoint is not None:
             now = _time.perf_counter()
             # at most every `every` s, and at most ~10 % of the wall time: a long run's
             # checkpoints grow with it, so the interval grows with their cost
             gap = max(self.every, 9.0 * self.cp_last_cost)
             if self.last_cp is None or now - self.last_cp >= gap:
+                if self.on_block is not None:  # block time, not the checkpoint's
+                    self.flush()
+                    now = _time.perf_counter()
                 c0 = _time.process_time()
                 self.on_checkpoint(make_run(False))
                 self.last_cp = _time.perf_counter()  # the interval runs between writes
@@ -605,13 +684,13 @@ class _Recorder:
 
     def times(self) -> Array:
         """The sample times so far (a view)."""
-        b = self.cols.bufs.get("t")
+        b = self.ts.bufs.get("t")
         return b[:self.n] if b is not None else np.empty(0)
 
     def states(self) -> Array:
         """The state samples so far (a view: later samples go to rows not yet in it)."""
-        b = self.cols.bufs.get("x")
-        return b[:self.n] if b is not None else np.empty((0, 0))
+        b = self.xs.bufs.get("x")
+        return b[:self.xs.n] if b is not None else np.empty((0, 0))
 
     def _check(self, t: float, x: Array, y: dict | None, make_run: Callable[[bool], Run]
                ) -> None:
@@ -669,6 +748,9 @@ def simulate(
     checkpoint_every_s: float = 2.0,
     poll_every_s: float = 0.2,
     field_hint: str | None = None,
+    on_block: Callable[[int, Array, Array, dict[str, Array], dict[str, Array]], None]
+    | None = None,
+    block_samples: int = BLOCK_SAMPLES,
 ) -> Run:
     """Run ``system`` from ``x0`` with controllers and sensors (see the module docstring).
 
@@ -714,6 +796,17 @@ def simulate(
     field_hint : str, optional
         What the user should change on a divergence (e.g. the scenario field of the step);
         appended to the :class:`SimulationDivergedError` message.
+    on_block : callable, optional
+        Streaming: ``on_block(start, t, x, inputs, outputs)`` receives the samples
+        ``start, start + 1, ...`` (times ``(k,)``, states ``(k, nx)``, held inputs and
+        outputs ``name -> (k, ...)``) in order, each sample once: every ``block_samples``
+        samples, and the samples so far before every :class:`Run` is made (checkpoint,
+        divergence, stop, end). The arrays are views of a buffer reused for the next
+        block: copy what is kept. The loop then keeps no states: every :class:`Run` holds
+        its last sample only (:attr:`Run.first_row`). Time spent in it is
+        :attr:`Run.block_wall_s`, not loop time.
+    block_samples : int
+        Samples per block with ``on_block``.
 
     Returns
     -------
@@ -745,8 +838,12 @@ def simulate(
     prog = progress or (lambda f, m="": None)
     stop = should_stop or (lambda: False)
     ctl = _Controllers(system, controllers, sensors, u0, seed)
+    if on_block is not None and not (isinstance(block_samples, int | np.integer)
+                                     and block_samples >= 1):
+        raise ValueError(f"simulate: block_samples = {block_samples!r}; allowed: an "
+                         "integer >= 1")
     rec = _Recorder(system, record_outputs, check_finite, on_checkpoint, checkpoint_every_s,
-                    stop, poll_every_s, field_hint)
+                    stop, poll_every_s, field_hint, on_block, int(block_samples))
     counters = {"n_rhs": 0, "n_steps": 0, "n_events": 0}
     info: dict[str, Any] = {}
 
@@ -756,11 +853,13 @@ def simulate(
     wall0, cpu0 = _time.perf_counter(), _time.process_time()
 
     def make_run(complete: bool) -> Run:
-        return Run(rec.times(), rec.states(), rec.us.view(), rec.ys.view(),
+        xs, us, ys, first = rec.record()  # streaming: hands the last rows to on_block
+        return Run(rec.times(), xs, us, ys,
                    ctl.finish_logs(), dict(ctl.sat_s), complete, counters["n_rhs"],
                    counters["n_steps"], counters["n_events"], dict(info), system,
-                   _time.perf_counter() - wall0 - rec.cp_wall,
-                   _time.process_time() - cpu0 - rec.cp_cpu, rec.n_cp, rec.cp_wall)
+                   _time.perf_counter() - wall0 - rec.cp_wall - rec.block_wall,
+                   _time.process_time() - cpu0 - rec.cp_cpu - rec.block_cpu, rec.n_cp,
+                   rec.cp_wall, first_row=first, block_wall_s=rec.block_wall)
 
     if method == "fixed":
         if step is None or not (np.isfinite(step) and step > 0):

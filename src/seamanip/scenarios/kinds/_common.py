@@ -76,7 +76,7 @@ def run_loop(system: Any, x0: Any, t_end: float, ctx: Any, to_dataset: Any, *,
         Its value.
     **options
         Passed to :func:`seamanip.sim.loop.simulate` (``dt_out``, ``method``, ``step``,
-        ``controllers``, ...).
+        ``controllers``, ``on_block`` to stream the record, ...).
 
     Returns
     -------
@@ -103,7 +103,8 @@ def run_loop(system: Any, x0: Any, t_end: float, ctx: Any, to_dataset: Any, *,
         if runs is not None and run.t.size:
             runs.append({"simulated_s": float(run.t[-1] - run.t[0]), "wall_s": run.wall_s,
                          "cpu_s": run.cpu_s, "checkpoints": run.n_checkpoints,
-                         "checkpoint_wall_s": run.checkpoint_wall_s})
+                         "checkpoint_wall_s": run.checkpoint_wall_s,
+                         "block_wall_s": run.block_wall_s})
         return run
     except StepTooLargeError as e:
         message, allowed = step_refusal(e.bound, e.what)

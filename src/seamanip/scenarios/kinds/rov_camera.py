@@ -246,8 +246,8 @@ def build(cfg: Config):
 BLOCK_SAMPLES = 4096
 
 
-def _dataset(system, res, out, cfg: Config):
-    return _dataset_from(system, res, out, cfg.description, lambda t: _ref(cfg, t))
+def _dataset(system, res, out, cfg: Config, extras=None):
+    return _dataset_from(system, res, out, cfg.description, lambda t: _ref(cfg, t), extras)
 
 
 def _outputs_blocked(system, res, commands, block: int = BLOCK_SAMPLES) -> dict:
@@ -275,20 +275,62 @@ def _outputs_blocked(system, res, commands, block: int = BLOCK_SAMPLES) -> dict:
 
 
 class _GrowingOutputs:
-    """The outputs of a growing record, each sample derived once (for its checkpoints).
+    """The outputs of a growing record, each sample derived once.
 
-    A checkpoint's record is a prefix of the next one's (the run loop's views): the rows
-    derived for a checkpoint are kept in arrays of the run's final length (allocated once,
-    their memory used as they fill) and the next checkpoint derives only its new samples,
-    so that the checkpoints of a long run cost its length once, not once each, and a
-    checkpoint's dataset is views of these arrays, not a copy.
+    Rows derived are kept in arrays of the run's final length (allocated once, their
+    memory used as they fill). Fed either block by block as the run loop streams its
+    samples (:meth:`add`, the loop's ``on_block``: the loop then keeps no states) or from
+    a record whose first rows are those already derived (:meth:`upto`, a checkpoint's
+    record being a prefix of the next one's); either way a dataset is views of these
+    arrays, not a copy. With ``q_ref`` the commanded joint angles (``q_cmd``) and the
+    winch's free length and drum speed (``L_T``, ``winch_speed``, from the states) are
+    kept as well (:meth:`extras`), so that no dataset needs the states.
     """
 
-    def __init__(self, system, commands, capacity: int, block: int = BLOCK_SAMPLES) -> None:
+    def __init__(self, system, commands, capacity: int, block: int = BLOCK_SAMPLES,
+                 q_ref=None) -> None:
         self.system, self.commands = system, commands
         self.cap, self.block = max(int(capacity), 1), int(block)
+        self.q_ref = q_ref
         self.bufs: dict = {}
+        self.more: dict = {}
         self.n = 0
+
+    def _put(self, bufs: dict, a: int, b: int, values: dict) -> None:
+        for k, v in values.items():
+            v = np.asarray(v)
+            if k not in bufs:
+                bufs[k] = np.empty((self.cap, *v.shape[1:]), v.dtype)
+            bufs[k][a:b] = v
+
+    def add(self, start: int, t, x) -> None:
+        """Derive samples ``start, start + 1, ...`` (times ``t``, states ``x``)."""
+        from seamanip.systems import rov_system as rs
+
+        if start != self.n:
+            raise ValueError(f"_GrowingOutputs.add: samples from {start}; allowed: the next "
+                             f"one, {self.n}")
+        n = start + len(t)
+        if n > self.cap:
+            self.cap = max(n, self.cap + self.cap // 2)
+            for bufs in (self.bufs, self.more):
+                for k, v in bufs.items():
+                    grown = np.empty((self.cap, *v.shape[1:]), v.dtype)
+                    grown[:self.n] = v[:self.n]
+                    bufs[k] = grown
+        L = self.system.layout
+        for a in range(0, len(t), self.block):
+            b = min(len(t), a + self.block)
+            part = rs.SimulationResult(t[a:b], x[a:b], L)
+            self._put(self.bufs, start + a, start + b,
+                      rs.paper000_outputs(self.system, part, self.commands))
+            if self.q_ref is not None:
+                more = {"q_cmd": _blocked_rows(self.q_ref, np.asarray(t[a:b]))}
+                if self.system.winch is not None:
+                    w = x[a:b, L.winch]
+                    more.update(L_T=w[:, 1], winch_speed=w[:, 0])
+                self._put(self.more, start + a, start + b, more)
+        self.n = n
 
     def upto(self, res) -> dict:
         """Outputs of ``res`` (a record whose first rows are those already derived)."""
@@ -296,42 +338,52 @@ class _GrowingOutputs:
 
         n = res.t.size
         if n < self.n:  # not a continuation: derive afresh
-            self.bufs, self.n = {}, 0
-        if n > self.cap:
-            self.cap = max(n, self.cap + self.cap // 2)
-            for k, v in self.bufs.items():
-                grown = np.empty((self.cap, *v.shape[1:]), v.dtype)
-                grown[:self.n] = v[:self.n]
-                self.bufs[k] = grown
-        for a in range(self.n, n, self.block):
-            b = min(n, a + self.block)
-            part = rs.SimulationResult(res.t[a:b], res.x[a:b], res.layout)
-            for k, v in rs.paper000_outputs(self.system, part, self.commands).items():
-                v = np.asarray(v)
-                if k not in self.bufs:
-                    self.bufs[k] = np.empty((self.cap, *v.shape[1:]), v.dtype)
-                self.bufs[k][a:b] = v
+            self.bufs, self.more, self.n = {}, {}, 0
+        if n > self.n:
+            self.add(self.n, res.t[self.n:n], res.x[self.n:n])
         if not self.bufs:  # an empty record: the output names and shapes, no rows
             part = rs.SimulationResult(res.t[:0], res.x[:0], res.layout)
             return {k: np.array(v) for k, v in
                     rs.paper000_outputs(self.system, part, self.commands).items()}
-        self.n = n
+        return self.view(n)
+
+    def view(self, n: int) -> dict:
+        """The outputs of the first ``n`` samples (views)."""
         return {k: v[:n] for k, v in self.bufs.items()}
 
+    def extras(self, n: int) -> dict:
+        """``q_cmd`` (and ``L_T``, ``winch_speed``) of the first ``n`` samples (views)."""
+        return {k: v[:n] for k, v in self.more.items()}
 
-def _dataset_from(system, res, out, description: str, q_ref) -> object:
+
+def _blocked_rows(fn, t):
+    """``np.array([fn(tt) for tt in t])`` built block by block (no list of the whole run)."""
+    out = None
+    for a in range(0, t.size, BLOCK_SAMPLES):
+        rows = np.array([fn(tt) for tt in t[a:a + BLOCK_SAMPLES]])
+        if out is None:
+            out = np.empty((t.size, *rows.shape[1:]), rows.dtype)
+        out[a:a + rows.shape[0]] = rows
+    return out if out is not None else np.array([fn(tt) for tt in t])
+
+
+def _dataset_from(system, res, out, description: str, q_ref, extras=None) -> object:
     """Paper 000's output set as a dataset (shared with the assembly kind).
 
     Parameters
     ----------
     system : ROVSystem
     res : SimulationResult
+        Its states are read only for what ``extras`` lacks (the winch's).
     out : dict
         :func:`seamanip.systems.rov_system.paper000_outputs`.
     description : str
         The scenario's description.
     q_ref : callable
         ``t -> q_cmd`` commanded joint angles.
+    extras : dict, optional
+        ``q_cmd`` and (with a winch) ``L_T``, ``winch_speed`` already derived
+        (:meth:`_GrowingOutputs.extras`).
 
     Returns
     -------
@@ -359,14 +411,10 @@ def _dataset_from(system, res, out, description: str, q_ref) -> object:
     add("q_RMP", out["q_RMP"], "rad", "RMP joint angles", ("time", "joint"))
     add("qd_RMP", out["qd_RMP"], "rad s-1", "RMP joint rates", ("time", "joint"))
     t = np.array(res.t)  # its own copy: the dataset keeps no view of the record
-    qref = None
-    for a in range(0, t.size, BLOCK_SAMPLES):
-        rows = np.array([q_ref(tt) for tt in t[a:a + BLOCK_SAMPLES]])
-        if qref is None:
-            qref = np.empty((t.size, *rows.shape[1:]), rows.dtype)
-        qref[a:a + rows.shape[0]] = rows
+    extras = extras or {}
+    qref = extras.get("q_cmd")
     if qref is None:
-        qref = np.array([q_ref(tt) for tt in t])
+        qref = _blocked_rows(q_ref, t)
     add("q_cmd", qref, "rad", "commanded joint angles", ("time", "joint"))
     for nm, long in (("T_J", "joint motor torques T_J"), ("T_F", "joint friction T_F"),
                      ("T_C", "centripetal and Coriolis T_C"), ("T_G", "gravity T_G"),
@@ -387,9 +435,13 @@ def _dataset_from(system, res, out, description: str, q_ref) -> object:
                                 "tether tension at the running end")
     L = system.layout
     if system.winch is not None:
-        w = np.array(res.x[:, L.winch])  # copies, not views of the record's states
-        series["L_T"] = (w[:, 1].copy(), "m", "free tether length L_T (winch)")
-        series["winch_speed"] = (w[:, 0].copy(), "rad s-1", "winch drum speed")
+        if "L_T" in extras:
+            lt, speed = extras["L_T"], extras["winch_speed"]
+        else:
+            w = np.array(res.x[:, L.winch])  # copies, not views of the record's states
+            lt, speed = w[:, 1].copy(), w[:, 0].copy()
+        series["L_T"] = (lt, "m", "free tether length L_T (winch)")
+        series["winch_speed"] = (speed, "rad s-1", "winch drum speed")
     series["stuck"] = (out["stuck"].astype(np.int8), "1", "joint sticking (1) or slipping (0)",
                        ("time", "joint"))
     coords = {"axis": (list(xyz), "1", "coordinate"), "angle": (list(ang), "1", "Euler angle"),
@@ -474,47 +526,44 @@ def run(cfg: Config, ctx: RunContext) -> RunResult:
 
     plant = _plant(cfg, system, commands, x0)
 
-    def result(run):
-        return rs.SimulationResult(run.t, run.x, system.layout, run.n_rhs,
-                                   int(run.info.get("tether_substeps", 0)), run.complete,
-                                   run.n_events, run)
-
     # the run's output samples (and the end itself if the duration is not a multiple of
     # the output step, adaptive mode): the outputs' arrays never grow
     n_out = int(np.floor(T / cfg.outputs.dt_s + 1e-9)) + 2
-    outputs = _GrowingOutputs(system, commands, n_out)
+    outputs = _GrowingOutputs(system, commands, n_out, q_ref=lambda t: _ref(cfg, t))
+
+    def on_block(start, t, x, inputs, outs):
+        # the run loop streams its samples: each derived once, the states then dropped
+        outputs.add(start, t, x)
 
     def to_dataset(run):
         # built once per run: the run loop's last checkpoint and the result share it
         ds = run.derived.get("dataset")
         if ds is None:
-            r = result(run)
-            ds = _dataset(system, r, outputs.upto(r), cfg)
+            n = run.t.size
+            r = rs.SimulationResult(run.t, run.x, system.layout)  # x: its last sample
+            ds = _dataset(system, r, outputs.view(n), cfg, outputs.extras(n))
             run.derived["dataset"] = ds
         return ds
 
     if s.method == "adaptive":
         run = run_loop(plant, x0, T, ctx, to_dataset, dt_out=cfg.outputs.dt_s,
                        method="adaptive", rk_method="DOP853", rtol=s.rtol, atol=s.atol,
-                       max_step=0.05, record_outputs=False)
+                       max_step=0.05, record_outputs=False, on_block=on_block)
     else:
         run = run_loop(plant, x0, T, ctx, to_dataset, step_field="simulation.step_s",
                        step_value=s.step_s, dt_out=cfg.outputs.dt_s, method="fixed",
-                       step=s.step_s, record_outputs=False)
-    res = result(run)
+                       step=s.step_s, record_outputs=False, on_block=on_block)
     ds = to_dataset(run)
     summary = {
-        "simulated_time_s": float(res.t[-1]),
+        "simulated_time_s": float(run.t[-1]),
         "wall_time_s": run.wall_s,
         "real_time_factor": run.real_time_factor,
-        "n_rhs_evaluations": int(res.n_rhs),
+        "n_rhs_evaluations": int(run.n_rhs),
     }
     summary.update(case_summary(ds))
     summary["input_saturation_s"] = {k: float(v) for k, v in run.saturation_s.items()}
-    complete = res.complete
-    # the record's states are not in the dataset (it holds copies of what it needs): free
-    # them before the figures (3 hours of case 2: 123 MB)
-    del run, res
+    complete = run.complete
+    del run
     # an interrupted run's figures are drawn by the scenario layer after it saved the data
     return RunResult(ds, summary, plot(ds) if complete else {}, complete=complete)
 
