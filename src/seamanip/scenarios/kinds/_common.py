@@ -48,6 +48,45 @@ def step_refusal(bound: float, what: str = "") -> tuple[str, str]:
     return f"step above the system's stable RK4 step{why}", f"<= {bound:.4g} s"
 
 
+#: :func:`check_step` bounds by the configuration they depend on
+_STEP_BOUNDS: dict[str, tuple[float, str]] = {}
+
+
+def check_step(step: float, key: str, make_plant: Any) -> None:
+    """Refuse a fixed step above the stable step of the plant ``make_plant()`` builds.
+
+    For a kind's ``check_inputs``: the same line as the run loop's refusal. The bound is
+    cached by ``key`` (the configuration it depends on), so that a sweep's cases that differ
+    elsewhere build the plant once.
+
+    Parameters
+    ----------
+    step : float
+        ``simulation.step_s`` [s].
+    key : str
+        What the bound depends on (e.g. a JSON dump of the relevant sections).
+    make_plant : callable
+        ``make_plant() -> system`` (with ``max_stable_step`` and ``stability_limit``), or
+        None when the plant cannot be built here (the run reports why).
+
+    Raises
+    ------
+    ScenarioInputError
+        Naming ``simulation.step_s``, the mode and the bound.
+    """
+    from seamanip.scenarios.base import ScenarioInputError
+
+    if key not in _STEP_BOUNDS:
+        plant = make_plant()
+        if plant is None:
+            return
+        _STEP_BOUNDS[key] = (float(plant.max_stable_step()), plant.stability_limit())
+    bound, what = _STEP_BOUNDS[key]
+    if step > bound * (1 + 1e-12):
+        message, allowed = step_refusal(bound, what)
+        raise ScenarioInputError(message, "simulation.step_s", value=step, allowed=allowed)
+
+
 def run_loop(system: Any, x0: Any, t_end: float, ctx: Any, to_dataset: Any, *,
              step_field: str | None = None, step_value: float | None = None,
              **options: Any) -> Any:

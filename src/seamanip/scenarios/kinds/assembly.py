@@ -662,10 +662,6 @@ def build_vehicle(cfg: Config, base_dir=None):
     return plant, x0, controllers, sensors
 
 
-#: check_inputs' step bounds by the configuration they depend on
-_STEP_BOUNDS: dict[str, tuple[float, str]] = {}
-
-
 def check_inputs(cfg: Config, scenario_path: object = None) -> None:
     """What ``run`` would refuse before its first step (``seamanip check`` runs this).
 
@@ -692,8 +688,7 @@ def check_inputs(cfg: Config, scenario_path: object = None) -> None:
     """
     from pathlib import Path
 
-    from seamanip.scenarios.base import ScenarioInputError
-    from seamanip.scenarios.kinds._common import step_refusal
+    from seamanip.scenarios.kinds._common import check_step
 
     _check_files(cfg, scenario_path)
     s = cfg.simulation
@@ -702,19 +697,16 @@ def check_inputs(cfg: Config, scenario_path: object = None) -> None:
     base_dir = None if scenario_path is None else Path(str(scenario_path)).parent
     # the run's span and outputs do not enter the bound: a sweep's cases over them (or
     # repeated checks of one file) share one build
-    key = cfg.model_dump_json(exclude={"outputs"}) + str(base_dir)
+    key = "assembly" + cfg.model_dump_json(exclude={"outputs"}) + str(base_dir)
     key = key.replace(f'"duration_s":{s.duration_s!r}', "")
-    if key not in _STEP_BOUNDS:
+
+    def make_plant():  # noqa: ANN202
         try:
-            plant = build_vehicle(cfg, base_dir)[0]
+            return build_vehicle(cfg, base_dir)[0]
         except FileNotFoundError:  # a model file: reported by run with its field
-            return
-        _STEP_BOUNDS[key] = (float(plant.max_stable_step()), plant.stability_limit())
-    bound, what = _STEP_BOUNDS[key]
-    if s.step_s > bound * (1 + 1e-12):
-        message, allowed = step_refusal(bound, what)
-        raise ScenarioInputError(message, "simulation.step_s", value=s.step_s,
-                                 allowed=allowed)
+            return None
+
+    check_step(s.step_s, key, make_plant)
 
 
 def _autopilot(cs: ControllerSpec, veh, rho: float):

@@ -420,10 +420,6 @@ def _vehicle_part(cfg: Config, p0: np.ndarray) -> dict:
             "yaw": yaw, "R0": R0, "x_rov": x_rov, "q_ref": q_ref}
 
 
-#: check_inputs' step bounds by the configuration they depend on
-_STEP_BOUNDS: dict[str, tuple[float, str]] = {}
-
-
 def check_inputs(cfg: Config, scenario_path: object = None) -> None:
     """A macro step above the chain's stable step (``seamanip check`` runs this).
 
@@ -446,26 +442,21 @@ def check_inputs(cfg: Config, scenario_path: object = None) -> None:
     ScenarioInputError
         Naming ``simulation.step_s``, the mode and the bound.
     """
-    from seamanip.scenarios.kinds._common import step_refusal
+    from seamanip.scenarios.kinds._common import check_step
     from seamanip.ship.crane import CraneTip
     from seamanip.systems.rov_plant import RovPlant
 
+    def make_plant() -> RovPlant:
+        v = _vehicle_part(cfg, np.asarray(CraneTip(tuple(cfg.crane.tip_m)).position, float))
+        return RovPlant(v["system"], v["q_ref"], np.asarray(cfg.control.thruster_signals, float),
+                        implementation=cfg.simulation.implementation, x_ref=v["x_rov"])
+
     # the sea, the ship, the limits and the run's span do not enter the bound: a sweep's
     # cases over those share one computation
-    key = cfg.model_dump_json(exclude={"sea", "ship", "limits", "outputs", "simulation",
-                                       "description"}) + cfg.simulation.implementation
-    if key not in _STEP_BOUNDS:
-        tip0 = np.asarray(CraneTip(tuple(cfg.crane.tip_m)).position, float)
-        v = _vehicle_part(cfg, tip0)
-        plant = RovPlant(v["system"], v["q_ref"],
-                         np.asarray(cfg.control.thruster_signals, float),
-                         implementation=cfg.simulation.implementation, x_ref=v["x_rov"])
-        _STEP_BOUNDS[key] = (float(plant.max_stable_step()), plant.stability_limit())
-    bound, what = _STEP_BOUNDS[key]
-    step = cfg.simulation.step_s
-    if step > bound * (1 + 1e-12):
-        message, allowed = step_refusal(bound, what)
-        raise ScenarioInputError(message, "simulation.step_s", value=step, allowed=allowed)
+    key = "ship_rov" + cfg.model_dump_json(exclude={"sea", "ship", "limits", "outputs",
+                                                    "simulation", "description"}) \
+        + cfg.simulation.implementation
+    check_step(cfg.simulation.step_s, key, make_plant)
 
 
 def build(cfg: Config, should_stop: Callable[[], bool] | None = None):  # noqa: ANN201
